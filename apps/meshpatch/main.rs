@@ -1,0 +1,2 @@
+//! The `meshpatch` command-line tool.
+fn main() {}

@@ -1,0 +1,2 @@
+//! Geodesic benchmark.
+fn main() {}

@@ -1,0 +1,1 @@
+//! Fast-marching geodesic distances (paper §2.2).

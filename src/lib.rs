@@ -1,0 +1,23 @@
+//! # meshpatch
+//!
+//! Symmetry-aware segmentation of triangle meshes into uniform overlapping patches, after
+//! Dessein, Smith, Wilson & Hancock, "Symmetry-Aware Mesh Segmentation into Uniform Overlapping
+//! Patches" (Computer Graphics Forum 2017), and the machinery it stands on.
+//!
+//! - [`mesh`]: the [`mesh::TriMesh`] type with its derived topology and geometry, readers and
+//!   writers for OBJ, OFF, PLY and STL, and validation (paper §1.4).
+//! - [`geodesic`]: fast-marching geodesic distances with front controls (paper §2.2, §3.2–3.3).
+//! - [`shapes`]: procedural meshes owned by the project (built-in defaults and test fixtures).
+//!
+//! The library does no printing and, apart from the explicit readers and writers in
+//! [`mesh::io`], no file I/O. See `docs/architecture.md` for the map from modules to the paper.
+
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod geodesic;
+pub mod mesh;
+pub mod shapes;
+
+pub use error::MeshError;
+pub use mesh::TriMesh;

@@ -1,0 +1,179 @@
+//! Validation warnings: properties of a valid mesh that algorithms tolerate but users should
+//! know about (zero-area triangles, non-manifold edges, unreferenced vertices, several connected
+//! components, inconsistent winding). Hard errors are raised by [`TriMesh::new`] instead.
+
+use super::trimesh::TriMesh;
+use std::fmt;
+
+/// Something unusual about a mesh that does not stop processing.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MeshWarning {
+    /// Triangles with zero area (collinear or coincident vertices); `first` is the first one.
+    ZeroAreaFaces {
+        /// How many.
+        count: usize,
+        /// Index of the first.
+        first: usize,
+    },
+    /// Edges shared by more than two faces; `first` is the first one as a vertex pair.
+    NonManifoldEdges {
+        /// How many.
+        count: usize,
+        /// The first, as a vertex pair.
+        first: [u32; 2],
+    },
+    /// Vertices used by no face.
+    UnreferencedVertices {
+        /// How many.
+        count: usize,
+        /// Index of the first.
+        first: u32,
+    },
+    /// The faces form several connected components.
+    SeveralComponents {
+        /// Number of components made of faces (unreferenced vertices not counted).
+        count: usize,
+    },
+    /// Manifold edges whose two faces traverse them in the same direction.
+    InconsistentWinding {
+        /// How many.
+        count: usize,
+        /// The first, as a vertex pair.
+        first: [u32; 2],
+    },
+    /// A reader-level note, e.g. polygons that were triangulated or attributes ignored.
+    Reader(String),
+}
+
+impl fmt::Display for MeshWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            MeshWarning::ZeroAreaFaces { count, first } => {
+                write!(f, "{count} zero-area triangle(s), first is face {first}")
+            }
+            MeshWarning::NonManifoldEdges { count, first } => write!(
+                f,
+                "{count} non-manifold edge(s) with more than two faces, first is ({}, {})",
+                first[0], first[1]
+            ),
+            MeshWarning::UnreferencedVertices { count, first } => {
+                write!(
+                    f,
+                    "{count} unreferenced vertex(es), first is vertex {first}"
+                )
+            }
+            MeshWarning::SeveralComponents { count } => {
+                write!(f, "{count} connected components")
+            }
+            MeshWarning::InconsistentWinding { count, first } => write!(
+                f,
+                "{count} edge(s) with inconsistent winding, first is ({}, {})",
+                first[0], first[1]
+            ),
+            MeshWarning::Reader(s) => f.write_str(s),
+        }
+    }
+}
+
+/// Returns every warning that applies to `mesh`, in the order of [`MeshWarning`]'s variants.
+/// Cost: O(#V + #F).
+pub fn validate(mesh: &TriMesh) -> Vec<MeshWarning> {
+    let mut out = Vec::new();
+    let areas = mesh.face_areas();
+    let scale = mesh.diagonal().max(f64::MIN_POSITIVE);
+    let tiny = 1e-14 * scale * scale;
+    let zero: Vec<usize> = (0..areas.len()).filter(|&f| areas[f] <= tiny).collect();
+    if let Some(&first) = zero.first() {
+        out.push(MeshWarning::ZeroAreaFaces {
+            count: zero.len(),
+            first,
+        });
+    }
+    let nm: Vec<usize> = (0..mesh.n_edges())
+        .filter(|&e| mesh.edge_faces(e as u32).len() > 2)
+        .collect();
+    if let Some(&e) = nm.first() {
+        out.push(MeshWarning::NonManifoldEdges {
+            count: nm.len(),
+            first: mesh.edges()[e],
+        });
+    }
+    let unref: Vec<u32> = (0..mesh.n_vertices() as u32)
+        .filter(|&v| mesh.vertex_faces(v).is_empty())
+        .collect();
+    if let Some(&first) = unref.first() {
+        out.push(MeshWarning::UnreferencedVertices {
+            count: unref.len(),
+            first,
+        });
+    }
+    let face_components = mesh.n_components() - unref.len();
+    if face_components > 1 {
+        out.push(MeshWarning::SeveralComponents {
+            count: face_components,
+        });
+    }
+    if let Some(w) = winding_warning(mesh) {
+        out.push(w);
+    }
+    out
+}
+
+/// Counts manifold edges whose two faces list the edge in the same direction.
+fn winding_warning(mesh: &TriMesh) -> Option<MeshWarning> {
+    let tris = mesh.triangles();
+    let mut count = 0;
+    let mut first = None;
+    for (e, &[a, b]) in mesh.edges().iter().enumerate() {
+        if let [f, g] = *mesh.edge_faces(e as u32) {
+            let next_f = next_in_face(tris[f as usize], a) == b;
+            let next_g = next_in_face(tris[g as usize], a) == b;
+            if next_f == next_g {
+                count += 1;
+                first.get_or_insert([a, b]);
+            }
+        }
+    }
+    first.map(|first| MeshWarning::InconsistentWinding { count, first })
+}
+
+/// The vertex after `a` in triangle `t`'s winding (`a` must be a corner of `t`).
+fn next_in_face(t: [u32; 3], a: u32) -> u32 {
+    if t[0] == a {
+        t[1]
+    } else if t[1] == a {
+        t[2]
+    } else {
+        t[0]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flags_flipped_face_and_degenerate_triangle() {
+        let p = vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [9.0, 9.0, 9.0],
+        ];
+        // Face 1 is wound against face 0; face 2 is collinear (0, 1, 4).
+        let m = TriMesh::new(p, vec![[0, 1, 2], [0, 3, 2], [0, 1, 4]]).expect("valid");
+        let w = validate(&m);
+        assert!(w.contains(&MeshWarning::ZeroAreaFaces { count: 1, first: 2 }));
+        // Edges (0,1) (faces 0 and 2) and (0,2) (faces 0 and 1) are traversed the same way twice.
+        assert!(w.contains(&MeshWarning::InconsistentWinding {
+            count: 2,
+            first: [0, 1]
+        }));
+        assert!(w.contains(&MeshWarning::UnreferencedVertices { count: 1, first: 5 }));
+        assert!(!w
+            .iter()
+            .any(|x| matches!(x, MeshWarning::SeveralComponents { .. })));
+    }
+}

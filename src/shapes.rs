@@ -1,0 +1,1 @@
+//! Procedural meshes owned by the project.
