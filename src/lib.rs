@@ -14,10 +14,12 @@
 
 #![warn(missing_docs)]
 
+pub mod color;
 pub mod error;
 pub mod geodesic;
 pub mod mesh;
 pub mod shapes;
+pub mod timings;
 
 pub use error::MeshError;
 pub use mesh::TriMesh;

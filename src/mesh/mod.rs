@@ -3,9 +3,11 @@
 //! warnings ([`validate`]).
 
 pub mod io;
+pub mod summary;
 pub mod trimesh;
 pub mod validate;
 
+pub use summary::{summarize, MeshSummary};
 pub use trimesh::{TriMesh, NONE};
 pub use validate::{validate, MeshWarning};
 
