@@ -1,0 +1,33 @@
+//! Errors of the segmentation engine: bad parameters and inputs, named precisely.
+
+use crate::geodesic::GeodesicError;
+
+/// Why a segmentation could not be computed.
+#[derive(Debug, thiserror::Error)]
+pub enum SegmentError {
+    /// The requested number of patches is zero.
+    #[error("the number of patches must be at least 1")]
+    NoPatches,
+    /// The overlap ratio σ is negative or not a number.
+    #[error("the overlap ratio must be a finite number >= 0, got {0}")]
+    BadOverlap(f64),
+    /// A seed vertex does not exist.
+    #[error("seed vertex {vertex} does not exist: the mesh has {n_vertices} vertices")]
+    SeedOutOfRange {
+        /// The seed given.
+        vertex: u32,
+        /// Number of vertices of the mesh.
+        n_vertices: usize,
+    },
+    /// The symmetry map does not fit the mesh.
+    #[error("the symmetry map has {map} entries but the mesh has {n_vertices} vertices")]
+    SymmetryMismatch {
+        /// Entries of the map.
+        map: usize,
+        /// Vertices of the mesh.
+        n_vertices: usize,
+    },
+    /// A geodesic computation failed (an internal inconsistency: reported, never a panic).
+    #[error("geodesic computation failed: {0}")]
+    Geodesic(#[from] GeodesicError),
+}

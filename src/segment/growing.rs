@@ -1,0 +1,361 @@
+//! Uniform overlap growing by distance between patch centres (paper §4, eqs 8–10), in its
+//! symmetry-aware form DPC-SA and the plain geodesic form DPC-GD used for comparison (§5.3).
+//!
+//! For neighbours m–n the threshold is d̃_mn = σ · D̃(c_m, c_n) (eq 8), computed with fronts
+//! confined to P_m ∪ P_n and P_m' ∪ P_n' (§4.2; when the centre is not reached inside them the
+//! whole mesh is used). The overlap O_mn (eq 9) holds the vertices i of P_n with
+//! √(D(i, P_m)² + D(i', P_m')²) ≤ d̃_mn, from two multi-source fronts started on the side of
+//! P_m (resp. P_m') facing P_n (resp. P_n'), confined to it and capped at d̃_mn. Each quantity
+//! is computed once per mirror orbit and copied to its mirror, so with a symmetry map every
+//! grown patch Q_m = P_m ∪ ⋃_n O_mn (eq 10) is exactly the mirror of its paired patch.
+
+use super::error::SegmentError;
+use super::fronts::{FrontStats, Marcher};
+use super::patches::Patches;
+use super::sets::IndexSets;
+use crate::geodesic::{FmmGeometry, FmmOptions, GeodesicError, Source, UpdateRule, Workspace};
+use crate::mesh::TriMesh;
+use rayon::prelude::*;
+use serde::Serialize;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Which distance projects neighbouring vertices into a patch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub enum GrowingDistance {
+    /// Symmetry-aware distance D̃ (DPC-SA): grown patches stay exactly symmetric.
+    #[default]
+    SymmetryAware,
+    /// Plain geodesic distance D (DPC-GD), for comparison.
+    Geodesic,
+}
+
+/// Parameters of [`grow_patches`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GrowOptions {
+    /// Overlap ratio σ ≥ 0 (eq 8): 0 leaves patches unchanged, 0.5 reaches the neighbours'
+    /// centres.
+    pub overlap: f64,
+    /// DPC-SA or DPC-GD.
+    pub distance: GrowingDistance,
+    /// Fast-marching triangle update.
+    pub rule: UpdateRule,
+}
+
+impl Default for GrowOptions {
+    fn default() -> Self {
+        GrowOptions {
+            overlap: 0.2,
+            distance: GrowingDistance::SymmetryAware,
+            rule: UpdateRule::Circular,
+        }
+    }
+}
+
+/// Grown patches Q_1..Q_M and the thresholds used.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grown {
+    /// Threshold d̃_mn of each dual-graph edge, aligned with `patches.neighbors` (row m,
+    /// k-th neighbour).
+    pub thresholds: Vec<f64>,
+    /// Vertices of each grown patch, ascending.
+    pub members: IndexSets,
+    /// Fronts run for the thresholds and the overlaps.
+    pub stats: FrontStats,
+}
+
+/// Per-thread buffers: two workspaces and two vertex flags.
+struct Buffers {
+    ws1: Workspace,
+    ws2: Workspace,
+    mask: Vec<bool>,
+    in_target: Vec<bool>,
+}
+
+impl Buffers {
+    fn new(n: usize) -> Buffers {
+        Buffers {
+            ws1: Workspace::new(n),
+            ws2: Workspace::new(n),
+            mask: vec![false; n],
+            in_target: vec![false; n],
+        }
+    }
+}
+
+struct Ctx<'a> {
+    mesh: &'a TriMesh,
+    geom: &'a FmmGeometry,
+    partner: &'a [u32],
+    patches: &'a Patches,
+    opts: GrowOptions,
+}
+
+/// Grows the core `patches` of `mesh` (paper §4).
+///
+/// - `geom`: `FmmGeometry::new(mesh)`; `partner`: the symmetry map (#V; the identity for a
+///   non-symmetric mesh); `patches`: from [`super::core_patches`].
+/// - `progress(done, total)`: called as the threshold and overlap tasks finish (from worker
+///   threads).
+///
+/// Errors: σ negative or not finite. Cost: a bounded number of fronts per dual edge, each
+/// confined to two patches: about O(N log(N/M)) overall (§4.2). Runs in parallel.
+pub fn grow_patches(
+    mesh: &TriMesh,
+    geom: &FmmGeometry,
+    partner: &[u32],
+    patches: &Patches,
+    opts: &GrowOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Grown, SegmentError> {
+    if !(opts.overlap.is_finite() && opts.overlap >= 0.0) {
+        return Err(SegmentError::BadOverlap(opts.overlap));
+    }
+    let ctx = Ctx {
+        mesh,
+        geom,
+        partner,
+        patches,
+        opts: *opts,
+    };
+    let sym = opts.distance == GrowingDistance::SymmetryAware;
+    let edges = dual_edges(patches);
+    let threshold_tasks: Vec<usize> = (0..edges.len())
+        .filter(|&e| is_canonical(patches, edges[e], sym, true))
+        .collect();
+    let overlap_tasks: Vec<usize> = (0..edges.len())
+        .filter(|&e| is_canonical(patches, edges[e], sym, false))
+        .collect();
+    let total = threshold_tasks.len() + overlap_tasks.len();
+    let done = AtomicUsize::new(0);
+    let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+    let n = mesh.n_vertices();
+    let computed: Vec<(f64, FrontStats)> = threshold_tasks
+        .par_iter()
+        .map_init(
+            || Buffers::new(n),
+            |buf, &e| {
+                let r = ctx.threshold(edges[e], buf);
+                tick();
+                r
+            },
+        )
+        .collect::<Result<_, GeodesicError>>()?;
+    let mut stats = FrontStats::default();
+    let mut thresholds = vec![f64::NAN; edges.len()];
+    for (&e, &(d, s)) in threshold_tasks.iter().zip(&computed) {
+        stats.add(s);
+        for o in orbit(patches, edges[e], sym, true) {
+            if let Some(k) = edge_index(patches, o) {
+                thresholds[k] = d;
+            }
+        }
+    }
+    let grown: Vec<(Vec<(u32, u32)>, FrontStats)> = overlap_tasks
+        .par_iter()
+        .map_init(
+            || Buffers::new(n),
+            |buf, &e| {
+                let r = ctx.overlap(edges[e], thresholds[e], buf);
+                tick();
+                r
+            },
+        )
+        .collect::<Result<_, GeodesicError>>()?;
+    let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(patches.members.total() * 2);
+    for (m, set) in patches.members.iter().enumerate() {
+        pairs.extend(set.iter().map(|&v| (m as u32, v)));
+    }
+    for (p, s) in grown {
+        stats.add(s);
+        pairs.extend(p);
+    }
+    Ok(Grown {
+        thresholds,
+        members: IndexSets::from_pairs(patches.len(), pairs),
+        stats,
+    })
+}
+
+/// All directed dual edges (m, n) in CSR order.
+fn dual_edges(patches: &Patches) -> Vec<(u32, u32)> {
+    (0..patches.len())
+        .flat_map(|m| {
+            patches
+                .neighbors
+                .set(m)
+                .iter()
+                .map(move |&n| (m as u32, n))
+        })
+        .collect()
+}
+
+/// Index of dual edge (m, n) in CSR order.
+fn edge_index(patches: &Patches, (m, n): (u32, u32)) -> Option<usize> {
+    let row = patches.neighbors.set(m as usize);
+    row.binary_search(&n)
+        .ok()
+        .map(|k| patches.neighbors.offset(m as usize) + k)
+}
+
+/// The edges sharing one computation with (m, n): its mirror (m', n') when symmetric, and the
+/// reversed edges too for thresholds (d̃_mn = d̃_nm).
+fn orbit(patches: &Patches, (m, n): (u32, u32), sym: bool, undirected: bool) -> Vec<(u32, u32)> {
+    let p = |x: u32| patches.pair_of[x as usize];
+    let mut o = vec![(m, n)];
+    if sym {
+        o.push((p(m), p(n)));
+    }
+    if undirected {
+        let rev: Vec<(u32, u32)> = o.iter().map(|&(a, b)| (b, a)).collect();
+        o.extend(rev);
+    }
+    o.sort_unstable();
+    o.dedup();
+    o
+}
+
+fn is_canonical(patches: &Patches, e: (u32, u32), sym: bool, undirected: bool) -> bool {
+    orbit(patches, e, sym, undirected)[0] == e
+}
+
+impl Ctx<'_> {
+    fn base(&self) -> FmmOptions<'static> {
+        FmmOptions {
+            rule: self.opts.rule,
+            ..FmmOptions::default()
+        }
+    }
+
+    /// D(c_m, c_n) inside P_m ∪ P_n, or on the whole mesh when not reached there.
+    fn centre_distance(
+        &self,
+        m: u32,
+        n: u32,
+        buf: &mut Buffers,
+        marcher: &mut Marcher,
+    ) -> Result<f64, GeodesicError> {
+        let members = &self.patches.members;
+        let (pm, pn) = (members.set(m as usize), members.set(n as usize));
+        set_flags(&mut buf.mask, pm, true);
+        set_flags(&mut buf.mask, pn, true);
+        let opts = FmmOptions {
+            mask: Some(&buf.mask),
+            ..self.base()
+        };
+        let (cm, cn) = (self.patches.centres[m as usize], self.patches.centres[n as usize]);
+        let d = marcher.point_to_point(cm, cn, &opts, &mut buf.ws1);
+        set_flags(&mut buf.mask, pm, false);
+        set_flags(&mut buf.mask, pn, false);
+        let d = d?;
+        if d.is_finite() {
+            return Ok(d);
+        }
+        marcher.point_to_point(cm, cn, &self.base(), &mut buf.ws1)
+    }
+
+    /// Threshold d̃_mn (eq 8) for the dual edge (m, n).
+    fn threshold(&self, (m, n): (u32, u32), buf: &mut Buffers) -> Result<(f64, FrontStats), GeodesicError> {
+        let mut marcher = Marcher::new(self.mesh, self.geom);
+        let a = self.centre_distance(m, n, buf, &mut marcher)?;
+        let d = if self.opts.distance == GrowingDistance::Geodesic {
+            a
+        } else {
+            let (pm, pn) = (self.patches.pair_of[m as usize], self.patches.pair_of[n as usize]);
+            let b = if (pm, pn) == (m, n) || (pm, pn) == (n, m) {
+                a
+            } else {
+                self.centre_distance(pm, pn, buf, &mut marcher)?
+            };
+            (a * a + b * b).sqrt()
+        };
+        Ok((self.opts.overlap * d, marcher.stats))
+    }
+
+    /// Distances from the side of P_m facing P_n, inside that side and P_n, capped at `cap`,
+    /// into `ws1` (or `ws2` when `second`).
+    fn from_patch(
+        &self,
+        m: u32,
+        n: u32,
+        cap: f64,
+        second: bool,
+        buf: &mut Buffers,
+        marcher: &mut Marcher,
+    ) -> Result<(), GeodesicError> {
+        let members = &self.patches.members;
+        let target = members.set(n as usize);
+        set_flags(&mut buf.in_target, target, true);
+        let sources: Vec<Source> = members
+            .set(m as usize)
+            .iter()
+            .filter(|&&v| {
+                buf.in_target[v as usize]
+                    || self
+                        .mesh
+                        .vertex_neighbors(v)
+                        .iter()
+                        .any(|&w| buf.in_target[w as usize])
+            })
+            .map(|&v| Source::at(v))
+            .collect();
+        set_flags(&mut buf.in_target, target, false);
+        set_flags(&mut buf.mask, target, true);
+        for s in &sources {
+            buf.mask[s.vertex as usize] = true;
+        }
+        let opts = FmmOptions {
+            mask: Some(&buf.mask),
+            max_distance: cap,
+            ..self.base()
+        };
+        let ws = if second { &mut buf.ws2 } else { &mut buf.ws1 };
+        let r = marcher.run(&sources, &opts, ws);
+        set_flags(&mut buf.mask, target, false);
+        for s in &sources {
+            buf.mask[s.vertex as usize] = false;
+        }
+        r
+    }
+
+    /// Overlap O_mn (eq 9) as (patch, vertex) memberships for m and, when symmetric, for m'.
+    fn overlap(
+        &self,
+        (m, n): (u32, u32),
+        cap: f64,
+        buf: &mut Buffers,
+    ) -> Result<(Vec<(u32, u32)>, FrontStats), GeodesicError> {
+        let mut marcher = Marcher::new(self.mesh, self.geom);
+        let mut out = Vec::new();
+        self.from_patch(m, n, cap, false, buf, &mut marcher)?;
+        let target = self.patches.members.set(n as usize);
+        if self.opts.distance == GrowingDistance::Geodesic {
+            let a = buf.ws1.distances();
+            out.extend(target.iter().filter(|&&i| a[i as usize] <= cap).map(|&i| (m, i)));
+            return Ok((out, marcher.stats));
+        }
+        let (pm, pn) = (self.patches.pair_of[m as usize], self.patches.pair_of[n as usize]);
+        let mirrored = (pm, pn) != (m, n);
+        if mirrored {
+            self.from_patch(pm, pn, cap, true, buf, &mut marcher)?;
+        }
+        let a = buf.ws1.distances();
+        let b = if mirrored { buf.ws2.distances() } else { a };
+        for &i in target {
+            let ip = self.partner[i as usize];
+            let (x, y) = (a[i as usize], b[ip as usize]);
+            if (x * x + y * y).sqrt() <= cap {
+                out.push((m, i));
+                if mirrored {
+                    out.push((pm, ip));
+                }
+            }
+        }
+        Ok((out, marcher.stats))
+    }
+}
+
+fn set_flags(flags: &mut [bool], vertices: &[u32], value: bool) {
+    for &v in vertices {
+        flags[v as usize] = value;
+    }
+}

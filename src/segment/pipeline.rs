@@ -1,0 +1,144 @@
+//! The whole segmentation (paper §3–§5.1): symmetric FPS, core patches, uniform growing and the
+//! quality measures, with per-stage timings and front counts.
+
+use super::error::SegmentError;
+use super::growing::{grow_patches, GrowOptions, Grown, GrowingDistance};
+use super::metrics::{segmentation_symmetry, size_uniformity};
+use super::patches::{core_patches, Patches};
+use super::symmetric_fps::{symmetric_fps, FpsMode, FpsOptions, Sampling};
+use crate::geodesic::{FmmGeometry, UpdateRule};
+use crate::mesh::TriMesh;
+use crate::timings::Timings;
+
+/// Parameters of [`segment`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SegmentOptions {
+    /// Number M of patches (the result may have M + 1, §3.1).
+    pub n_patches: usize,
+    /// Overlap ratio σ ≥ 0 (eq 8).
+    pub overlap: f64,
+    /// Keypoints that start the sampling; empty for a random start.
+    pub seeds: Vec<u32>,
+    /// Random seed (random start and ties).
+    pub seed: u64,
+    /// Fast or naive reference sampling.
+    pub mode: FpsMode,
+    /// DPC-SA (default) or DPC-GD growing.
+    pub growing: GrowingDistance,
+    /// Fast-marching triangle update.
+    pub rule: UpdateRule,
+}
+
+impl Default for SegmentOptions {
+    fn default() -> Self {
+        SegmentOptions {
+            n_patches: 100,
+            overlap: 0.2,
+            seeds: Vec::new(),
+            seed: 0,
+            mode: FpsMode::Fast,
+            growing: GrowingDistance::SymmetryAware,
+            rule: UpdateRule::Circular,
+        }
+    }
+}
+
+/// Progress of a running segmentation, reported to the caller's callback.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Progress {
+    /// `done` of `total` samples chosen.
+    Sampling {
+        /// Samples so far.
+        done: usize,
+        /// Samples wanted.
+        total: usize,
+    },
+    /// `done` of `total` growing tasks finished.
+    Growing {
+        /// Tasks finished.
+        done: usize,
+        /// All tasks.
+        total: usize,
+    },
+}
+
+/// A complete segmentation with its scores.
+#[derive(Debug, Clone)]
+pub struct Segmentation {
+    /// Samples and Voronoi labelling.
+    pub sampling: Sampling,
+    /// Core patches and dual graph.
+    pub patches: Patches,
+    /// Grown patches.
+    pub grown: Grown,
+    /// SU of the core patches (fraction, eq 11).
+    pub su_core: f64,
+    /// SU of the grown patches.
+    pub su_grown: f64,
+    /// SS of the core patches (fraction, eq 12).
+    pub ss_core: f64,
+    /// SS of the grown patches.
+    pub ss_grown: f64,
+    /// Wall time per stage: `geometry`, `sampling`, `patches`, `growing`, `metrics`.
+    pub timings: Timings,
+}
+
+/// Segments `mesh` with the symmetry map `partner` (#V; the identity for no symmetry) into
+/// about `opts.n_patches` uniform patches grown to overlap by `opts.overlap` (paper §3–4), and
+/// scores them (§5.1). `progress` is called from the calling thread during sampling and from
+/// worker threads during growing.
+///
+/// Errors: see [`SegmentError`]. Cost: dominated by the fronts of sampling and growing, a few
+/// full-mesh fast marchings in total for M = 100 (see `docs/benchmarks.md`).
+pub fn segment(
+    mesh: &TriMesh,
+    partner: &[u32],
+    opts: &SegmentOptions,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Segmentation, SegmentError> {
+    if !(opts.overlap.is_finite() && opts.overlap >= 0.0) {
+        return Err(SegmentError::BadOverlap(opts.overlap));
+    }
+    let mut timings = Timings::new();
+    let geom = timings.time("geometry", || FmmGeometry::new(mesh));
+    let fps = FpsOptions {
+        n_samples: opts.n_patches,
+        seeds: opts.seeds.clone(),
+        seed: opts.seed,
+        mode: opts.mode,
+        rule: opts.rule,
+    };
+    let total = opts.n_patches.min(mesh.n_vertices());
+    let sampling = timings.time("sampling", || {
+        symmetric_fps(mesh, &geom, partner, &fps, &mut |done| {
+            progress(Progress::Sampling { done, total })
+        })
+    })?;
+    let patches = timings.time("patches", || core_patches(mesh, &sampling));
+    let grow = GrowOptions {
+        overlap: opts.overlap,
+        distance: opts.growing,
+        rule: opts.rule,
+    };
+    let grown = timings.time("growing", || {
+        grow_patches(mesh, &geom, partner, &patches, &grow, &|done, total| {
+            progress(Progress::Growing { done, total })
+        })
+    })?;
+    let start = std::time::Instant::now();
+    let su_core = size_uniformity(mesh, &patches.members);
+    let su_grown = size_uniformity(mesh, &grown.members);
+    let ss_core = segmentation_symmetry(&patches.members, &patches.pair_of, partner);
+    let ss_grown = segmentation_symmetry(&grown.members, &patches.pair_of, partner);
+    timings.add("metrics", start.elapsed().as_secs_f64());
+    Ok(Segmentation {
+        sampling,
+        patches,
+        grown,
+        su_core,
+        su_grown,
+        ss_core,
+        ss_grown,
+        timings,
+    })
+}

@@ -1,0 +1,459 @@
+//! Symmetry-aware furthest-point sampling (paper §3, eqs 3–7), with the speed-ups of §3.2–3.3.
+//!
+//! Samples come in symmetric pairs (i*, i*'). The map D̃_l (eq 3) of the symmetry-aware
+//! distance (eq 2) to the samples is updated after each new pair (eq 6) from two fronts, one
+//! from i* and one from i*': with a(·) = D(·, i*) and b(·) = D(·, i*'),
+//! D̃(i, i*) = √(a(i)² + b(i')²) and D̃(i, i*') = √(b(i)² + a(i')²). The next sample maximises
+//! min{D̃0(i), D̃_l(i)} (eq 5), where D̃0 is the pairwise distance of eq 4
+//! (see [`super::pairwise`]). The Voronoi labelling of eq 7 is kept along the way: ties keep the
+//! earlier patch, and a vertex equally close to both members of a pair (every self-symmetric
+//! vertex is) belongs to both.
+//!
+//! [`FpsMode::Fast`] confines the two fronts to the vertices they can still improve (§3.2): the
+//! first to {i : D(i, i*) < D̃_l(i) + h}, the second to {i' : D(i', i*') < √((D̃_l(i) + h)² −
+//! D(i, i*)²)}, where the margin h (two longest edges) keeps the fast-marching values exact
+//! near the edge of the confined region; pairwise distances are computed lazily, greedily in
+//! decreasing order of the criterion, with early abandon and the Euclidean lower bound (§3.3).
+//! [`FpsMode::Naive`] computes full maps and every D̃0 up front: the reference the fast mode
+//! must agree with.
+
+use super::error::SegmentError;
+use super::fronts::{FrontStats, Marcher};
+use super::pairwise::{Pairwise, PairwiseStats};
+use crate::geodesic::{FmmGeometry, FmmOptions, Source, UpdateRule, Workspace};
+use crate::mesh::{TriMesh, NONE};
+use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// How the sampling computes its distances.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub enum FpsMode {
+    /// Confined fronts and lazy pairwise distances (§3.2–3.3).
+    #[default]
+    Fast,
+    /// Full distance maps and all pairwise distances: the reference.
+    Naive,
+}
+
+/// Parameters of [`symmetric_fps`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct FpsOptions {
+    /// Number M of distinct samples (patches) wanted; the result may have M + 1 when the last
+    /// pair adds two (paper §3.1). At most the number of vertices is returned.
+    pub n_samples: usize,
+    /// Keypoints that start the sampling (each with its partner), in order; empty for the
+    /// random start of §3.2 (a random vertex replaced by its furthest vertex).
+    pub seeds: Vec<u32>,
+    /// Seed of the random generator (random start and ties).
+    pub seed: u64,
+    /// Fast (default) or naive reference computation.
+    pub mode: FpsMode,
+    /// Fast-marching triangle update.
+    pub rule: UpdateRule,
+}
+
+impl Default for FpsOptions {
+    fn default() -> Self {
+        FpsOptions {
+            n_samples: 100,
+            seeds: Vec::new(),
+            seed: 0,
+            mode: FpsMode::Fast,
+            rule: UpdateRule::Circular,
+        }
+    }
+}
+
+/// Counters of a sampling run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct FpsStats {
+    /// Fronts run to update D̃_l (eq 6), and the vertices they visited.
+    pub sampling: FrontStats,
+    /// Fronts run for pairwise distances D̃0 (eq 4).
+    pub pairwise: FrontStats,
+    /// How the pairwise distances were resolved.
+    pub pairwise_counts: PairwiseStats,
+}
+
+/// The result of symmetric FPS: patch centres and the Voronoi labelling of eq 7.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sampling {
+    /// Centre vertex of each patch, in sampling order (a proper pair gives two consecutive
+    /// patches, i* then i*').
+    pub centres: Vec<u32>,
+    /// Paired patch of each patch (itself when its centre is self-symmetric).
+    pub pair_of: Vec<u32>,
+    /// Core patch of each vertex (#V), [`NONE`] on components that received no sample.
+    pub labels: Vec<u32>,
+    /// #V: whether the vertex also belongs to the paired patch of its label (vertices equally
+    /// close to both members of a pair, e.g. on the symmetry line).
+    pub shared: Vec<bool>,
+    /// Symmetry-aware distance D̃_M to the nearest sample (#V, mesh units, `+inf` where
+    /// unlabelled). For the identity map it is √2 times the geodesic distance.
+    pub distance: Vec<f64>,
+    /// The random vertex of the random start, replaced by its furthest vertex (§3.2); `None`
+    /// when keypoints were given.
+    pub random_start: Option<u32>,
+    /// Counters.
+    pub stats: FpsStats,
+}
+
+/// Symmetric furthest-point sampling of `mesh` (paper §3).
+///
+/// - `geom`: `FmmGeometry::new(mesh)`; `partner`: the symmetry map, #V (i → i', an involution;
+///   the identity gives classical FPS).
+/// - `opts`: number of samples, keypoints, random seed, mode.
+/// - `progress`: called with the number of samples after each new pair.
+///
+/// Errors: no samples requested, a keypoint out of range, a map of the wrong length.
+/// Cost (fast mode): about O(N log N log M) for the sampling fronts (§3.2) plus the pairwise
+/// fronts that the heuristics of §3.3 cannot avoid.
+pub fn symmetric_fps(
+    mesh: &TriMesh,
+    geom: &FmmGeometry,
+    partner: &[u32],
+    opts: &FpsOptions,
+    progress: &mut dyn FnMut(usize),
+) -> Result<Sampling, SegmentError> {
+    check(mesh, partner, opts)?;
+    let mut fps = Fps::new(mesh, geom, partner, opts);
+    if opts.mode == FpsMode::Naive {
+        fps.compute_all_pairwise()?;
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
+    let random_start = fps.start(&opts.seeds, &mut rng)?;
+    progress(fps.centres.len());
+    while fps.centres.len() < opts.n_samples {
+        let Some(ties) = fps.select()? else { break };
+        let chosen = pick(&ties, &mut rng);
+        fps.add_pair(chosen)?;
+        progress(fps.centres.len());
+    }
+    Ok(fps.finish(random_start))
+}
+
+fn check(mesh: &TriMesh, partner: &[u32], opts: &FpsOptions) -> Result<(), SegmentError> {
+    let n = mesh.n_vertices();
+    if opts.n_samples == 0 {
+        return Err(SegmentError::NoPatches);
+    }
+    if partner.len() != n {
+        return Err(SegmentError::SymmetryMismatch {
+            map: partner.len(),
+            n_vertices: n,
+        });
+    }
+    if let Some(&vertex) = opts.seeds.iter().find(|&&s| s as usize >= n) {
+        return Err(SegmentError::SeedOutOfRange {
+            vertex,
+            n_vertices: n,
+        });
+    }
+    Ok(())
+}
+
+/// One of `ties` (sorted, non-empty), drawn from `rng` only when there is a choice.
+fn pick(ties: &[u32], rng: &mut ChaCha8Rng) -> u32 {
+    if ties.len() == 1 {
+        ties[0]
+    } else {
+        ties[(rng.next_u64() % ties.len() as u64) as usize]
+    }
+}
+
+/// The two fronts of a new sample pair: a = D(·, s), b = D(·, s') (b = a when s = s'), and
+/// the patch ids of s and s'.
+struct NewPair<'w> {
+    a: &'w [f64],
+    b: &'w [f64],
+    self_symmetric: bool,
+    ks: u32,
+    kt: u32,
+}
+
+/// Sampling state: D̃_l, labels, the confinement bounds, pairwise distances and buffers.
+struct Fps<'a> {
+    partner: &'a [u32],
+    positions: &'a [[f64; 3]],
+    components: &'a [u32],
+    mode: FpsMode,
+    base: FmmOptions<'static>,
+    margin: f64,
+    dl: Vec<f64>,
+    bound: Vec<f64>,
+    bound2: Vec<f64>,
+    label: Vec<u32>,
+    shared: Vec<bool>,
+    centres: Vec<u32>,
+    pair_of: Vec<u32>,
+    pairwise: Pairwise,
+    sampler: Marcher<'a>,
+    pair_marcher: Marcher<'a>,
+    ws1: Workspace,
+    ws2: Workspace,
+    ws_pair: Workspace,
+    heap: Vec<(u64, bool, Reverse<u32>)>,
+}
+
+impl<'a> Fps<'a> {
+    fn new(mesh: &'a TriMesh, geom: &'a FmmGeometry, partner: &'a [u32], o: &FpsOptions) -> Self {
+        let n = mesh.n_vertices();
+        let longest = mesh
+            .edges()
+            .iter()
+            .map(|&[a, b]| mesh.distance(a, b))
+            .fold(0.0, f64::max);
+        Fps {
+            partner,
+            positions: mesh.positions(),
+            components: mesh.components(),
+            mode: o.mode,
+            base: FmmOptions {
+                rule: o.rule,
+                ..FmmOptions::default()
+            },
+            margin: 2.0 * longest,
+            dl: vec![f64::INFINITY; n],
+            bound: vec![f64::INFINITY; n],
+            bound2: vec![0.0; n],
+            label: vec![NONE; n],
+            shared: vec![false; n],
+            centres: Vec::new(),
+            pair_of: Vec::new(),
+            pairwise: Pairwise::new(partner),
+            sampler: Marcher::new(mesh, geom),
+            pair_marcher: Marcher::new(mesh, geom),
+            ws1: Workspace::new(n),
+            ws2: Workspace::new(n),
+            ws_pair: Workspace::new(n),
+            heap: Vec::new(),
+        }
+    }
+
+    fn compute_all_pairwise(&mut self) -> Result<(), SegmentError> {
+        let base = self.base;
+        self.pairwise
+            .compute_all(self.partner, &mut self.pair_marcher, &base, &mut self.ws_pair)?;
+        Ok(())
+    }
+
+    /// Starts from the keypoints, or from the furthest vertex of a random one (§3.2).
+    /// Returns the random vertex when one was drawn.
+    fn start(&mut self, seeds: &[u32], rng: &mut ChaCha8Rng) -> Result<Option<u32>, SegmentError> {
+        if !seeds.is_empty() {
+            for &s in seeds {
+                if !self.centres.contains(&s) {
+                    self.add_pair(s)?;
+                }
+            }
+            return Ok(None);
+        }
+        let n = self.dl.len() as u64;
+        let r = (rng.next_u64() % n) as u32;
+        self.add_pair(r)?;
+        let first = match self.select()? {
+            Some(ties) => pick(&ties, rng),
+            None => r,
+        };
+        self.clear_samples();
+        self.add_pair(first)?;
+        Ok(Some(r))
+    }
+
+    fn clear_samples(&mut self) {
+        self.dl.fill(f64::INFINITY);
+        self.bound.fill(f64::INFINITY);
+        self.label.fill(NONE);
+        self.shared.fill(false);
+        self.centres.clear();
+        self.pair_of.clear();
+    }
+
+    /// The candidates maximising min{D̃0, D̃_l} (eq 5), sorted; `None` when every vertex is a
+    /// sample already. One vertex per symmetric pair (the smaller index) is considered.
+    fn select(&mut self) -> Result<Option<Vec<u32>>, SegmentError> {
+        let mut heap = BinaryHeap::from(self.candidates());
+        let mut best: Option<f64> = None;
+        let mut ties: Vec<u32> = Vec::new();
+        while let Some(&(key, _, Reverse(i))) = heap.peek() {
+            let upper = f64::from_bits(key);
+            if best.is_some_and(|b| upper < b) {
+                break;
+            }
+            heap.pop();
+            let Some(score) = self.score(i, best)? else {
+                continue;
+            };
+            match best {
+                Some(b) if score < b => {}
+                Some(b) if score == b => ties.push(i),
+                _ => {
+                    best = Some(score);
+                    ties.clear();
+                    ties.push(i);
+                }
+            }
+        }
+        self.heap = heap.into_vec();
+        if best.is_none_or(|b| b <= 0.0) {
+            return Ok(None);
+        }
+        ties.sort_unstable();
+        Ok(Some(ties))
+    }
+
+    /// Heap entries (upper bound of the criterion, exact?, vertex) of the candidate vertices.
+    fn candidates(&mut self) -> Vec<(u64, bool, Reverse<u32>)> {
+        let mut v = std::mem::take(&mut self.heap);
+        v.clear();
+        for i in 0..self.dl.len() {
+            let j = self.partner[i] as usize;
+            if j < i || self.dl[i] <= 0.0 {
+                continue;
+            }
+            let (upper, exact) = self.pairwise.criterion_bound(i, self.dl[i]);
+            v.push((upper.to_bits(), exact, Reverse(i as u32)));
+        }
+        v
+    }
+
+    /// The exact criterion of candidate `i`, or `None` when it provably cannot reach `best`
+    /// (only used when `best` is +inf: a proper pair on one component has a finite D̃0).
+    fn score(&mut self, i: u32, best: Option<f64>) -> Result<Option<f64>, SegmentError> {
+        let j = self.partner[i as usize];
+        let dl = self.dl[i as usize];
+        let (upper, exact) = self.pairwise.criterion_bound(i as usize, dl);
+        if exact {
+            return Ok(Some(upper));
+        }
+        let same_component = self.components[i as usize] == self.components[j as usize];
+        if best == Some(f64::INFINITY) && same_component {
+            return Ok(None);
+        }
+        let base = self.base;
+        let s = self.pairwise.exact_criterion(
+            i,
+            j,
+            dl,
+            self.positions,
+            &mut self.pair_marcher,
+            &base,
+            &mut self.ws_pair,
+        )?;
+        Ok(Some(s))
+    }
+
+    /// Adds the sample pair (s, s') and updates D̃_l and the labels (eq 6).
+    fn add_pair(&mut self, s: u32) -> Result<(), SegmentError> {
+        let t = self.partner[s as usize];
+        let k = self.centres.len() as u32;
+        self.centres.push(s);
+        if t == s {
+            self.pair_of.push(k);
+        } else {
+            self.centres.push(t);
+            self.pair_of.extend_from_slice(&[k + 1, k]);
+        }
+        self.run_fronts(s, t)?;
+        let (ks, kt) = (k, if t == s { k } else { k + 1 });
+        let ws1 = std::mem::take(&mut self.ws1);
+        let ws2 = std::mem::take(&mut self.ws2);
+        let pair = NewPair {
+            a: ws1.distances(),
+            b: if s == t { ws1.distances() } else { ws2.distances() },
+            self_symmetric: s == t,
+            ks,
+            kt,
+        };
+        if self.mode == FpsMode::Naive {
+            for i in 0..self.dl.len() as u32 {
+                self.relax(i, &pair);
+            }
+        } else {
+            let second = if s == t { &[][..] } else { ws2.frozen() };
+            for &v in ws1.frozen().iter().chain(second) {
+                self.relax(v, &pair);
+                self.relax(self.partner[v as usize], &pair);
+            }
+        }
+        self.ws1 = ws1;
+        self.ws2 = ws2;
+        Ok(())
+    }
+
+    /// Runs the front from s into `ws1` and, for a proper pair, the front from s' into `ws2`,
+    /// confined in fast mode (§3.2).
+    fn run_fronts(&mut self, s: u32, t: u32) -> Result<(), SegmentError> {
+        let fast = self.mode == FpsMode::Fast;
+        let opts = FmmOptions {
+            upper_bound: fast.then_some(&self.bound[..]),
+            ..self.base
+        };
+        self.sampler.run(&[Source::at(s)], &opts, &mut self.ws1)?;
+        if s == t {
+            return Ok(());
+        }
+        if fast {
+            self.set_second_bound(true);
+        }
+        let opts = FmmOptions {
+            upper_bound: fast.then_some(&self.bound2[..]),
+            ..self.base
+        };
+        self.sampler.run(&[Source::at(t)], &opts, &mut self.ws2)?;
+        if fast {
+            self.set_second_bound(false);
+        }
+        Ok(())
+    }
+
+    /// Sets (or clears back to 0) the bound of the second front on the mirror of the first
+    /// front's vertices: b(i') must stay below √((D̃_l(i') + h)² − a(i)²).
+    fn set_second_bound(&mut self, set: bool) {
+        let a = self.ws1.distances();
+        for &v in self.ws1.frozen() {
+            let q = self.partner[v as usize] as usize;
+            self.bound2[q] = if set {
+                let cap = self.dl[q] + self.margin;
+                let av = a[v as usize];
+                (cap * cap - av * av).max(0.0).sqrt()
+            } else {
+                0.0
+            };
+        }
+    }
+
+    /// Lowers D̃_l(i) to the distance to the new pair if smaller (eq 6), relabelling i.
+    fn relax(&mut self, i: u32, pair: &NewPair) {
+        let (a, b) = (pair.a, pair.b);
+        let (iu, pu) = (i as usize, self.partner[i as usize] as usize);
+        let v0 = (a[iu] * a[iu] + b[pu] * b[pu]).sqrt();
+        let v1 = (b[iu] * b[iu] + a[pu] * a[pu]).sqrt();
+        let new = v0.min(v1);
+        if new < self.dl[iu] {
+            self.dl[iu] = new;
+            self.bound[iu] = new + self.margin;
+            self.label[iu] = if v0 <= v1 { pair.ks } else { pair.kt };
+            self.shared[iu] = !pair.self_symmetric && v0 == v1;
+        }
+    }
+
+    fn finish(self, random_start: Option<u32>) -> Sampling {
+        Sampling {
+            centres: self.centres,
+            pair_of: self.pair_of,
+            labels: self.label,
+            shared: self.shared,
+            distance: self.dl,
+            random_start,
+            stats: FpsStats {
+                sampling: self.sampler.stats,
+                pairwise: self.pair_marcher.stats,
+                pairwise_counts: self.pairwise.stats,
+            },
+        }
+    }
+}

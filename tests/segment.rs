@@ -1,0 +1,286 @@
+//! Segmentation engine tests (paper §3–§5.1): exact symmetry vertex by vertex, SU bounds on the
+//! TOSCA meshes, naive and fast modes agreeing, determinism and edge cases.
+
+mod common;
+
+use meshpatch::geodesic::{geodesic_distances, FmmGeometry};
+use meshpatch::mesh::{io::read_mesh, TriMesh, NONE};
+use meshpatch::segment::{
+    segment, symmetric_fps, FpsMode, FpsOptions, GrowingDistance, SegmentError, SegmentOptions,
+    Segmentation,
+};
+use meshpatch::shapes;
+use meshpatch::symmetry::read_symmetry_for;
+use std::collections::HashMap;
+
+fn quiet(_: meshpatch::segment::Progress) {}
+
+/// The exact x-mirror map of a mesh whose vertex set is closed under x ↦ −x (bit for bit).
+fn x_mirror_map(mesh: &TriMesh) -> Vec<u32> {
+    let key = |p: [f64; 3]| (p[0].to_bits(), p[1].to_bits(), p[2].to_bits());
+    let index: HashMap<_, u32> = mesh
+        .positions()
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| (key(p), i as u32))
+        .collect();
+    mesh.positions()
+        .iter()
+        .map(|&p| {
+            let m = [if p[0] == 0.0 { 0.0 } else { -p[0] }, p[1], p[2]];
+            index[&key(m)]
+        })
+        .collect()
+}
+
+fn identity(n: usize) -> Vec<u32> {
+    (0..n as u32).collect()
+}
+
+/// Every grown patch's mirror is exactly its paired grown patch, vertex by vertex.
+fn assert_exactly_symmetric(seg: &Segmentation, partner: &[u32]) {
+    for (sets, what) in [(&seg.patches.members, "core"), (&seg.grown.members, "grown")] {
+        for m in 0..sets.len() {
+            let p = seg.patches.pair_of[m] as usize;
+            let mut mirrored: Vec<u32> = sets.set(m).iter().map(|&v| partner[v as usize]).collect();
+            mirrored.sort_unstable();
+            assert_eq!(mirrored, sets.set(p), "{what} patch {m} is not the mirror of {p}");
+        }
+    }
+    for (m, &c) in seg.patches.centres.iter().enumerate() {
+        let p = seg.patches.pair_of[m] as usize;
+        assert_eq!(partner[c as usize], seg.patches.centres[p]);
+    }
+}
+
+fn load_tosca(name: &str) -> Option<(TriMesh, Vec<u32>)> {
+    let object = name.trim_end_matches(|c: char| c.is_ascii_digit());
+    let mesh_path = common::shared(&format!("tosca/{name}.off"))?;
+    let sym_path = common::shared(&format!("tosca/{object}0.sym.txt"))?;
+    let mesh = read_mesh(&mesh_path).expect("TOSCA mesh reads").mesh;
+    let map = read_symmetry_for(&sym_path, false, &mesh).expect("TOSCA map reads");
+    Some((mesh, map.into_vec()))
+}
+
+#[test]
+fn tosca_symmetric_segmentation_is_exact_and_uniform() {
+    for name in ["cat0", "cat5", "dog2", "horse5"] {
+        let Some((mesh, partner)) = load_tosca(name) else { return };
+        let opts = SegmentOptions {
+            n_patches: 100,
+            overlap: 0.2,
+            ..SegmentOptions::default()
+        };
+        let seg = segment(&mesh, &partner, &opts, &quiet).expect("segmentation runs");
+        let m = seg.patches.len();
+        assert!((100..=101).contains(&m), "{name}: {m} patches");
+        assert_eq!(seg.ss_grown, 0.0, "{name}: grown patches not symmetric");
+        assert_eq!(seg.ss_core, 0.0, "{name}: core patches not symmetric");
+        assert!(seg.su_core < 0.04, "{name}: SU {}", seg.su_core);
+        assert!(seg.su_grown < 0.04, "{name}: grown SU {}", seg.su_grown);
+        assert_exactly_symmetric(&seg, &partner);
+        println!("{name}: M = {m}, SU core {:.3}%, grown {:.3}%", 100.0 * seg.su_core, 100.0 * seg.su_grown);
+    }
+}
+
+/// Naive and fast modes choose the same samples and the same patches.
+fn assert_modes_agree(mesh: &TriMesh, partner: &[u32], n: usize, seeds: Vec<u32>, seed: u64) {
+    let geom = FmmGeometry::new(mesh);
+    let run = |mode| {
+        let o = FpsOptions {
+            n_samples: n,
+            seeds: seeds.clone(),
+            seed,
+            mode,
+            ..FpsOptions::default()
+        };
+        symmetric_fps(mesh, &geom, partner, &o, &mut |_| {}).expect("fps runs")
+    };
+    let (fast, naive) = (run(FpsMode::Fast), run(FpsMode::Naive));
+    assert_eq!(fast.centres, naive.centres);
+    assert_eq!(fast.labels, naive.labels);
+    assert_eq!(fast.shared, naive.shared);
+    assert!(
+        fast.stats.sampling.visited < naive.stats.sampling.visited,
+        "confinement visits fewer vertices"
+    );
+}
+
+#[test]
+fn naive_and_fast_agree_on_a_symmetric_sphere() {
+    let mesh = shapes::icosphere(3, 1.0);
+    let partner = x_mirror_map(&mesh);
+    assert_modes_agree(&mesh, &partner, 30, vec![], 7);
+    assert_modes_agree(&mesh, &partner, 17, vec![5], 0);
+}
+
+#[test]
+fn naive_and_fast_agree_on_the_creature_and_its_pose() {
+    for pose in [0.0, 1.0] {
+        let c = shapes::posed_creature(1, pose);
+        assert_modes_agree(&c.mesh, &c.symmetry, 40, vec![], 3);
+    }
+}
+
+#[test]
+fn naive_and_fast_agree_without_symmetry() {
+    let t = shapes::torus(2.0, 0.7, 40, 16);
+    assert_modes_agree(&t, &identity(t.n_vertices()), 25, vec![], 11);
+}
+
+#[test]
+fn naive_and_fast_agree_on_the_canonical_face() {
+    let Some(mesh_path) = common::shared("face/canonical_face_model.obj") else { return };
+    let Some(sym_path) = common::shared("face/canonical_face_model.sym.txt") else { return };
+    let mesh = read_mesh(&mesh_path).expect("face reads").mesh;
+    let map = read_symmetry_for(&sym_path, false, &mesh).expect("map reads");
+    assert_modes_agree(&mesh, map.as_slice(), 20, vec![], 1);
+}
+
+/// With the identity map the sampling is classical FPS: each new sample is the vertex furthest
+/// (in geodesic distance) from the previous ones.
+#[test]
+fn identity_map_reduces_to_classical_fps() {
+    let mesh = shapes::icosphere(2, 1.0);
+    let partner = identity(mesh.n_vertices());
+    let geom = FmmGeometry::new(&mesh);
+    let o = FpsOptions {
+        n_samples: 12,
+        seeds: vec![0],
+        ..FpsOptions::default()
+    };
+    let s = symmetric_fps(&mesh, &geom, &partner, &o, &mut |_| {}).expect("fps runs");
+    assert_eq!(s.centres.len(), 12);
+    let mut nearest = vec![f64::INFINITY; mesh.n_vertices()];
+    for w in s.centres.windows(2) {
+        let d = geodesic_distances(&mesh, &[w[0]]).expect("fmm");
+        for (x, y) in nearest.iter_mut().zip(&d) {
+            *x = x.min(*y);
+        }
+        let best = nearest.iter().cloned().fold(0.0, f64::max);
+        assert!((nearest[w[1] as usize] - best).abs() <= 1e-12 * best, "not the furthest vertex");
+    }
+    // D̃_M is √2 × the geodesic distance to the nearest sample for the identity map.
+    let last = *s.centres.last().expect("samples");
+    let d = geodesic_distances(&mesh, &[last]).expect("fmm");
+    for v in 0..mesh.n_vertices() {
+        let expected = std::f64::consts::SQRT_2 * nearest[v].min(d[v]);
+        assert!((s.distance[v] - expected).abs() <= 1e-12 * expected.max(1.0), "vertex {v}");
+    }
+}
+
+#[test]
+fn same_seed_same_result_and_rigid_motion_same_labels() {
+    let c = shapes::creature(1);
+    let opts = SegmentOptions {
+        n_patches: 30,
+        seed: 42,
+        ..SegmentOptions::default()
+    };
+    let a = segment(&c.mesh, &c.symmetry, &opts, &quiet).expect("runs");
+    let b = segment(&c.mesh, &c.symmetry, &opts, &quiet).expect("runs");
+    assert_eq!(a.sampling.centres, b.sampling.centres);
+    assert_eq!(a.grown.members, b.grown.members);
+    // Rotate by 30° about z and translate.
+    let (s, co) = (0.5f64, 0.75f64.sqrt());
+    let moved: Vec<[f64; 3]> = c
+        .mesh
+        .positions()
+        .iter()
+        .map(|p| [co * p[0] - s * p[1] + 3.0, s * p[0] + co * p[1] - 1.0, p[2] + 0.5])
+        .collect();
+    let m2 = TriMesh::new(moved, c.mesh.triangles().to_vec()).expect("valid");
+    let seeded = SegmentOptions {
+        seeds: vec![a.sampling.centres[0]],
+        ..opts.clone()
+    };
+    let x = segment(&c.mesh, &c.symmetry, &seeded, &quiet).expect("runs");
+    let y = segment(&m2, &c.symmetry, &seeded, &quiet).expect("runs");
+    assert_eq!(x.sampling.labels, y.sampling.labels);
+    assert_eq!(x.grown.members, y.grown.members);
+}
+
+#[test]
+fn zero_overlap_keeps_patches_and_growing_adds_vertices() {
+    let c = shapes::creature(1);
+    let base = SegmentOptions {
+        n_patches: 20,
+        seeds: vec![0],
+        ..SegmentOptions::default()
+    };
+    let zero = segment(&c.mesh, &c.symmetry, &SegmentOptions { overlap: 0.0, ..base.clone() }, &quiet)
+        .expect("runs");
+    assert_eq!(zero.grown.members, zero.patches.members);
+    let half = segment(&c.mesh, &c.symmetry, &SegmentOptions { overlap: 0.5, ..base.clone() }, &quiet)
+        .expect("runs");
+    assert!(half.grown.members.total() > half.patches.members.total());
+    assert_exactly_symmetric(&half, &c.symmetry);
+    // σ = 0.5 grows each patch about halfway into its neighbours: most neighbour centres are
+    // reached (the boundary is about halfway between centres).
+    let (mut reached, mut pairs) = (0, 0);
+    for m in 0..half.patches.len() {
+        for &n in half.patches.neighbors.set(m) {
+            pairs += 1;
+            reached += half.grown.members.contains(m, half.patches.centres[n as usize]) as usize;
+        }
+    }
+    assert!(reached * 4 >= pairs, "{reached} of {pairs} neighbour centres reached");
+    let gd = segment(
+        &c.mesh,
+        &c.symmetry,
+        &SegmentOptions { overlap: 0.5, growing: GrowingDistance::Geodesic, ..base },
+        &quiet,
+    )
+    .expect("runs");
+    assert!(gd.grown.members.total() > gd.patches.members.total());
+}
+
+#[test]
+fn edge_cases() {
+    let c = shapes::creature(1);
+    let n = c.mesh.n_vertices();
+    let one = segment(&c.mesh, &c.symmetry, &SegmentOptions { n_patches: 1, ..Default::default() }, &quiet)
+        .expect("M = 1 runs");
+    assert!(one.patches.len() <= 2);
+    assert!(one.sampling.labels.iter().all(|&l| l != NONE));
+    let all = segment(&c.mesh, &c.symmetry, &SegmentOptions { n_patches: n + 10, ..Default::default() }, &quiet)
+        .expect("M >= #V runs");
+    assert_eq!(all.patches.len(), n, "every vertex becomes a centre");
+    assert!(matches!(
+        segment(&c.mesh, &c.symmetry, &SegmentOptions { overlap: -0.1, ..Default::default() }, &quiet),
+        Err(SegmentError::BadOverlap(_))
+    ));
+    assert!(matches!(
+        segment(&c.mesh, &c.symmetry, &SegmentOptions { n_patches: 0, ..Default::default() }, &quiet),
+        Err(SegmentError::NoPatches)
+    ));
+    assert!(matches!(
+        segment(&c.mesh, &c.symmetry, &SegmentOptions { seeds: vec![n as u32], ..Default::default() }, &quiet),
+        Err(SegmentError::SeedOutOfRange { .. })
+    ));
+    assert!(matches!(
+        segment(&c.mesh, &c.symmetry[1..], &SegmentOptions::default(), &quiet),
+        Err(SegmentError::SymmetryMismatch { .. })
+    ));
+}
+
+#[test]
+fn several_components_all_get_samples() {
+    // Two spheres side by side, each its own mirror image: x ↦ −x swaps them.
+    let s = shapes::icosphere(2, 1.0);
+    let k = s.n_vertices() as u32;
+    let mut positions: Vec<[f64; 3]> = s.positions().iter().map(|p| [p[0] + 3.0, p[1], p[2]]).collect();
+    positions.extend(s.positions().iter().map(|p| [-(p[0] + 3.0), p[1], p[2]]));
+    let mut tris = s.triangles().to_vec();
+    tris.extend(s.triangles().iter().map(|t| [t[0] + k, t[2] + k, t[1] + k]));
+    let mesh = TriMesh::new(positions, tris).expect("valid");
+    let partner: Vec<u32> = (0..2 * k).map(|i| (i + k) % (2 * k)).collect();
+    let seg = segment(&mesh, &partner, &SegmentOptions { n_patches: 10, ..Default::default() }, &quiet)
+        .expect("runs");
+    assert!(seg.sampling.labels.iter().all(|&l| l != NONE));
+    assert_eq!(seg.ss_grown, 0.0);
+    // Identity symmetry on the same two spheres: classical FPS must sample both.
+    let seg = segment(&mesh, &identity(mesh.n_vertices()), &SegmentOptions { n_patches: 6, ..Default::default() }, &quiet)
+        .expect("runs");
+    assert!(seg.sampling.labels.iter().all(|&l| l != NONE));
+}
