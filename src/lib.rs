@@ -18,6 +18,7 @@ pub mod error;
 pub mod geodesic;
 pub mod mesh;
 pub mod shapes;
+pub mod symmetry;
 
 pub use error::MeshError;
 pub use mesh::TriMesh;

@@ -1,0 +1,163 @@
+//! The vertex symmetry map (paper §1.4): every vertex i of a bilaterally symmetric mesh has a
+//! partner i', and the map i ↦ i' is an involution (i'' = i). Vertices on the symmetry plane are
+//! their own partners (self-symmetric). Symmetric furthest point sampling (§3.1) and the
+//! symmetry-aware distances (§3.2) read the map through [`SymmetryMap::partner`].
+
+use super::error::SymmetryError;
+use crate::mesh::TriMesh;
+
+/// A validated vertex symmetry map: `partner(i)` is i' for every vertex i.
+///
+/// Invariants (checked by every constructor): every entry is `< len()`, and
+/// `partner(partner(i)) == i` for every i.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SymmetryMap {
+    map: Vec<u32>,
+}
+
+impl SymmetryMap {
+    /// The identity map on `n` vertices (every vertex is its own partner): the map of a mesh
+    /// treated as having no symmetry. Cost: O(n). Panics if `n > u32::MAX as usize + 1`
+    /// (vertex indices are `u32`).
+    pub fn identity(n: usize) -> SymmetryMap {
+        // Vertex indices are u32 (as in TriMesh): a larger map cannot index its vertices.
+        assert!(
+            n as u64 <= u32::MAX as u64 + 1,
+            "SymmetryMap::identity: {n} vertices do not fit u32 indices"
+        );
+        SymmetryMap {
+            map: (0..n).map(|i| i as u32).collect(),
+        }
+    }
+
+    /// Builds a map from `map` (#V entries, `map[i]` = i', 0-based), checking that every entry
+    /// is `< map.len()` and that the map is an involution.
+    ///
+    /// Errors: [`SymmetryError::OutOfRange`] for the first vertex whose entry is too large, else
+    /// [`SymmetryError::NotInvolution`] for the first vertex i with `map[map[i]] != i`.
+    /// Cost: O(#V).
+    pub fn from_vec(map: Vec<u32>) -> Result<SymmetryMap, SymmetryError> {
+        check(&map)?;
+        Ok(SymmetryMap { map })
+    }
+
+    /// Wraps `map` without checking it; the caller guarantees the invariants (entries `< len`,
+    /// involution). Checked again in debug builds.
+    pub(crate) fn from_vec_unchecked(map: Vec<u32>) -> SymmetryMap {
+        debug_assert!(check(&map).is_ok(), "caller guarantees a valid involution");
+        SymmetryMap { map }
+    }
+
+    /// The partner i' of vertex `i` (`i < len()`; panics otherwise, like slice indexing). O(1).
+    pub fn partner(&self, i: u32) -> u32 {
+        self.map[i as usize]
+    }
+
+    /// The whole map, #V entries, `as_slice()[i]` = i'.
+    pub fn as_slice(&self) -> &[u32] {
+        &self.map
+    }
+
+    /// Consumes the map and returns its entries (#V, `[i]` = i').
+    pub fn into_vec(self) -> Vec<u32> {
+        self.map
+    }
+
+    /// Number of vertices the map covers.
+    pub fn len(&self) -> usize {
+        self.map.len()
+    }
+
+    /// Whether the map covers no vertex.
+    pub fn is_empty(&self) -> bool {
+        self.map.is_empty()
+    }
+
+    /// Whether every vertex is its own partner (no symmetry). O(#V).
+    pub fn is_identity(&self) -> bool {
+        self.map.iter().enumerate().all(|(i, &j)| i == j as usize)
+    }
+
+    /// Whether vertex `i` (`< len()`) is its own partner, i.e. lies on the symmetry plane. O(1).
+    pub fn is_self_symmetric(&self, i: u32) -> bool {
+        self.map[i as usize] == i
+    }
+
+    /// Number of self-symmetric vertices (i' = i). O(#V).
+    pub fn n_self_symmetric(&self) -> usize {
+        self.map
+            .iter()
+            .enumerate()
+            .filter(|&(i, &j)| i == j as usize)
+            .count()
+    }
+
+    /// Checks that the map covers exactly the vertices of `mesh`.
+    ///
+    /// Errors: [`SymmetryError::LengthMismatch`] when `len() != mesh.n_vertices()`. O(1).
+    pub fn validate_for(&self, mesh: &TriMesh) -> Result<(), SymmetryError> {
+        if self.map.len() != mesh.n_vertices() {
+            return Err(SymmetryError::LengthMismatch {
+                len: self.map.len(),
+                n_vertices: mesh.n_vertices(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Checks the [`SymmetryMap`] invariants on `map` (#V entries), naming the first offending
+/// vertex: out-of-range entries are reported before involution failures. O(#V).
+pub(crate) fn check(map: &[u32]) -> Result<(), SymmetryError> {
+    let n = map.len();
+    if let Some((i, &j)) = map.iter().enumerate().find(|&(_, &j)| j as usize >= n) {
+        return Err(SymmetryError::OutOfRange {
+            vertex: i as u64,
+            index: j as u64,
+            n_vertices: n,
+            of_mesh: false,
+        });
+    }
+    let bad = map
+        .iter()
+        .enumerate()
+        .find(|&(i, &j)| map[j as usize] as usize != i);
+    if let Some((i, &j)) = bad {
+        return Err(SymmetryError::NotInvolution {
+            vertex: i as u64,
+            partner: j as u64,
+            partner_of_partner: map[j as usize] as u64,
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn identity_and_counts() {
+        let m = SymmetryMap::identity(4);
+        assert_eq!(m.as_slice(), &[0, 1, 2, 3]);
+        assert!(m.is_identity());
+        assert_eq!(m.n_self_symmetric(), 4);
+        assert!(SymmetryMap::identity(0).is_empty());
+        let s = SymmetryMap::from_vec(vec![2, 1, 0, 4, 3]).unwrap();
+        assert!(!s.is_identity());
+        assert_eq!(s.partner(3), 4);
+        assert!(s.is_self_symmetric(1) && !s.is_self_symmetric(0));
+        assert_eq!(s.n_self_symmetric(), 1);
+    }
+
+    #[test]
+    fn from_vec_names_first_offender() {
+        let e = SymmetryMap::from_vec(vec![0, 7, 2, 9]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "vertex 1 maps to 7 but the map has 4 vertices"
+        );
+        let e = SymmetryMap::from_vec(vec![1, 2, 0]).unwrap_err();
+        assert_eq!(e.to_string(), "vertex 0 maps to 1, but vertex 1 maps to 2");
+    }
+}

@@ -1,0 +1,242 @@
+//! Deriving the vertex symmetry map from a mirror plane (paper §1.4: every vertex i has a
+//! partner i'; for a bilaterally symmetric mesh i' is the vertex at i's mirror image).
+//!
+//! Each vertex is reflected about the plane and matched to its nearest vertex with an exact
+//! k-d tree query (`kiddo`). Only mutual matches (i → j and j → i) are kept, which makes the map
+//! an involution; a vertex without a mutual match (or whose match is further than the tolerance)
+//! maps to itself and is counted as unmatched. A vertex whose reflection is nearest to itself
+//! lies on the plane and is self-symmetric.
+
+use kiddo::immutable::float::kdtree::ImmutableKdTree;
+use kiddo::SquaredEuclidean;
+use rayon::prelude::*;
+
+use super::map::SymmetryMap;
+use super::plane::Plane;
+use super::plane_fit::PlaneFitOptions;
+use crate::mesh::TriMesh;
+
+/// Options for deriving a symmetry map from a plane ([`derive_from_plane`]) or from an
+/// automatically fitted plane ([`super::derive_auto`]).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DeriveOptions {
+    /// Largest accepted distance between a vertex's mirror image and its partner, as a fraction
+    /// of the bounding-box diagonal; mutual matches further apart are rejected (the vertices map
+    /// to themselves). `None` accepts every mutual match. Default `None`.
+    pub tolerance: Option<f64>,
+    /// How [`super::derive_auto`] fits the plane (unused by [`derive_from_plane`]).
+    pub fit: PlaneFitOptions,
+}
+
+/// A symmetry map derived from a mirror plane, with its quality.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DerivedSymmetry {
+    /// The map: mutual nearest mirror matches, every other vertex mapped to itself.
+    pub map: SymmetryMap,
+    /// The mirror plane used.
+    pub plane: Plane,
+    /// Median over matched vertices of |reflect(x_i) − x_i'|, as a fraction of the bounding-box
+    /// diagonal (the lower median for an even count; +inf when no vertex is matched).
+    pub median_error: f64,
+    /// Largest such distance over matched vertices, same unit (+inf when none is matched).
+    pub max_error: f64,
+    /// Vertices without an accepted mutual match (they map to themselves).
+    pub n_unmatched: usize,
+    /// Matched vertices whose reflection is nearest to themselves (on the plane); together with
+    /// the unmatched ones they are the map's self-symmetric vertices.
+    pub n_on_plane: usize,
+}
+
+/// Derives the symmetry map of `mesh` for the mirror `plane`: each vertex is reflected, matched
+/// to its nearest vertex (exact k-d tree query), and mutual matches within `opts.tolerance` are
+/// kept; every other vertex maps to itself (see the module doc).
+///
+/// Returns the map with its median and maximum mirror error (fractions of the bounding-box
+/// diagonal) and the number of unmatched vertices. Deterministic. Cost: O(#V log #V) to build
+/// the tree plus about O(log #V) per vertex query, run in parallel with rayon.
+pub fn derive_from_plane(mesh: &TriMesh, plane: &Plane, opts: &DeriveOptions) -> DerivedSymmetry {
+    let index = PointIndex::new(mesh.positions());
+    let mut ws = MatchBuffers::new(mesh.n_vertices());
+    derive_with_index(mesh, &index, plane, opts, &mut ws)
+}
+
+/// [`derive_from_plane`] with a prebuilt index over `mesh.positions()` and reusable buffers.
+pub(crate) fn derive_with_index(
+    mesh: &TriMesh,
+    index: &PointIndex,
+    plane: &Plane,
+    opts: &DeriveOptions,
+    ws: &mut MatchBuffers,
+) -> DerivedSymmetry {
+    let positions = mesh.positions();
+    index.match_reflected(positions, plane, &mut ws.nearest, &mut ws.distance);
+    let unit = diagonal_unit(mesh);
+    let limit = opts.tolerance.map_or(f64::INFINITY, |t| t * unit);
+    let (nn, dist) = (&ws.nearest, &ws.distance);
+    let accepted = |i: usize| {
+        let j = nn[i] as usize;
+        nn[j] as usize == i && dist[i] <= limit && dist[j] <= limit
+    };
+    let map: Vec<u32> = (0..nn.len())
+        .map(|i| if accepted(i) { nn[i] } else { i as u32 })
+        .collect();
+    ws.scratch.clear();
+    ws.scratch.extend(
+        (0..nn.len())
+            .filter(|&i| accepted(i))
+            .map(|i| dist[i] / unit),
+    );
+    let n_on_plane = (0..nn.len())
+        .filter(|&i| nn[i] as usize == i && dist[i] <= limit)
+        .count();
+    let n_unmatched = nn.len() - ws.scratch.len();
+    let max_error = ws.scratch.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let median_error = lower_median(&mut ws.scratch);
+    DerivedSymmetry {
+        // Invariant: accepted(i) with partner j implies accepted(j) with partner i (the test is
+        // symmetric in i and j), and every other vertex maps to itself: an involution in range.
+        map: SymmetryMap::from_vec_unchecked(map),
+        plane: *plane,
+        median_error,
+        max_error: if max_error.is_finite() {
+            max_error
+        } else {
+            f64::INFINITY
+        },
+        n_unmatched,
+        n_on_plane,
+    }
+}
+
+/// The bounding-box diagonal of `mesh`, or 1 for a mesh with a single point, so errors can be
+/// divided by it.
+pub(crate) fn diagonal_unit(mesh: &TriMesh) -> f64 {
+    let d = mesh.diagonal();
+    if d > 0.0 {
+        d
+    } else {
+        1.0
+    }
+}
+
+/// The lower median of `values` (reordered in place), +inf when empty. O(len).
+pub(crate) fn lower_median(values: &mut [f64]) -> f64 {
+    if values.is_empty() {
+        return f64::INFINITY;
+    }
+    let k = (values.len() - 1) / 2;
+    *values.select_nth_unstable_by(k, f64::total_cmp).1
+}
+
+/// Per-vertex buffers for nearest mirror matches, allocated once and reused across queries.
+pub(crate) struct MatchBuffers {
+    /// #V: nearest vertex to each vertex's reflection.
+    pub nearest: Vec<u32>,
+    /// #V: distance from each vertex's reflection to that nearest vertex (position units).
+    pub distance: Vec<f64>,
+    /// Scratch values (at most #V).
+    pub scratch: Vec<f64>,
+}
+
+impl MatchBuffers {
+    pub fn new(n: usize) -> MatchBuffers {
+        MatchBuffers {
+            nearest: vec![0; n],
+            distance: vec![0.0; n],
+            scratch: Vec::with_capacity(n),
+        }
+    }
+}
+
+/// An exact nearest-neighbour index over a fixed point set (k-d tree, `kiddo`).
+pub(crate) struct PointIndex {
+    tree: ImmutableKdTree<f64, u32, 3, 32>,
+}
+
+/// Queries per rayon task: below this, splitting costs more than it saves.
+const MIN_QUERIES_PER_TASK: usize = 1024;
+
+impl PointIndex {
+    /// Builds the index over `points` (#V, xyz); item k is point k. O(#V log #V).
+    pub fn new(points: &[[f64; 3]]) -> PointIndex {
+        PointIndex {
+            tree: ImmutableKdTree::new_from_slice(points),
+        }
+    }
+
+    /// For every point k of `points` (the indexed set, #V), the nearest indexed point to
+    /// `plane.reflect(points[k])` into `nearest[k]` and its distance into `distance[k]`.
+    /// `nearest` and `distance` have #V entries. Parallel; allocates nothing per query.
+    pub fn match_reflected(
+        &self,
+        points: &[[f64; 3]],
+        plane: &Plane,
+        nearest: &mut [u32],
+        distance: &mut [f64],
+    ) {
+        self.match_reflected_strided(points, 1, plane, nearest, distance);
+    }
+
+    /// Like [`PointIndex::match_reflected`] for the points `0, stride, 2·stride, …` only:
+    /// entry q of `nearest` and `distance` (each ⌈#V / stride⌉ long) is for point q·stride.
+    pub fn match_reflected_strided(
+        &self,
+        points: &[[f64; 3]],
+        stride: usize,
+        plane: &Plane,
+        nearest: &mut [u32],
+        distance: &mut [f64],
+    ) {
+        nearest
+            .par_iter_mut()
+            .zip(distance.par_iter_mut())
+            .zip(points.par_iter().step_by(stride.max(1)))
+            .with_min_len(MIN_QUERIES_PER_TASK)
+            .for_each(|((nn, d), p)| {
+                let hit = self
+                    .tree
+                    .nearest_one::<SquaredEuclidean>(&plane.reflect(*p));
+                *nn = hit.item;
+                *d = hit.distance.sqrt();
+            });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn index_matches_brute_force() {
+        // A sphere, and a flat grid (many equal coordinates), with a plane through neither's
+        // symmetry.
+        let plane = Plane::through([0.1, 0.0, 0.0], [1.0, 0.2, 0.0]).unwrap();
+        for mesh in [
+            crate::shapes::icosphere(2, 1.0),
+            crate::shapes::grid_plane(30, 20, 1.0, 1.0),
+        ] {
+            let pts = mesh.positions();
+            let index = PointIndex::new(pts);
+            let mut nn = vec![0; pts.len()];
+            let mut d = vec![0.0; pts.len()];
+            index.match_reflected(pts, &plane, &mut nn, &mut d);
+            for (k, p) in pts.iter().enumerate() {
+                let q = plane.reflect(*p);
+                let dist = |x: &[f64; 3]| {
+                    let v = super::super::plane::sub(*x, q);
+                    super::super::plane::dot(v, v).sqrt()
+                };
+                let best = pts.iter().map(dist).fold(f64::INFINITY, f64::min);
+                assert!((d[k] - best).abs() < 1e-12, "point {k}: {} vs {best}", d[k]);
+                assert!((dist(&pts[nn[k] as usize]) - best).abs() < 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn lower_median_values() {
+        assert_eq!(lower_median(&mut [3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(lower_median(&mut [4.0, 1.0, 3.0, 2.0]), 2.0);
+        assert_eq!(lower_median(&mut []), f64::INFINITY);
+    }
+}

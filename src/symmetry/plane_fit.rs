@@ -1,0 +1,265 @@
+//! Automatic mirror plane (paper §1.4 assumes a bilaterally symmetric shape with a given vertex
+//! symmetry; this finds the plane when only the mesh is given, `--mirror auto`).
+//!
+//! Candidates are the three planes through the area-weighted centroid normal to the principal
+//! axes of the area-weighted vertex covariance Σ A_i (x_i − c)(x_i − c)ᵀ (a mirror plane's
+//! normal is always a principal axis of a symmetric shape). Each candidate is refined by an
+//! ICP-like loop: reflect every vertex, match it to its nearest vertex, keep the best-matching
+//! fraction of the pairs (robust trimming), and re-fit the plane to them in closed form. For
+//! pairs (x_i, x_j) with midpoints m and differences v, the mirror error
+//! Σ w |R(x_i) − x_j|² equals Σ w (|v|² − (n·v)²) + 4 Σ w (n·m − d)², so the best plane has
+//! d = n·m̄ and n the eigenvector of the smallest eigenvalue of 4 Σ w (m − m̄)(m − m̄)ᵀ − Σ w v vᵀ.
+//! The candidate with the smallest median mirror error wins; candidates that map most vertices
+//! to themselves (the plane containing a flat mesh) are taken only when nothing else is left.
+//! The candidate search queries a subsample of at most [`SEARCH_SAMPLES`] vertices; the winner
+//! is then refined with every vertex.
+
+use super::eigen3::symmetric_eigen;
+use super::mirror::{
+    derive_with_index, diagonal_unit, lower_median, DeriveOptions, DerivedSymmetry, MatchBuffers,
+    PointIndex,
+};
+use super::plane::{centroid, dot, sub, Plane};
+use crate::mesh::TriMesh;
+
+/// Options for [`fit_mirror_plane`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlaneFitOptions {
+    /// Most refinement iterations per candidate plane (each is one nearest-neighbour query per
+    /// vertex). Default 20.
+    pub iterations: usize,
+    /// Fraction of the vertices, those with the closest mirror matches, used in each re-fit
+    /// (robust trimming), in (0, 1]. Default 0.9.
+    pub keep_fraction: f64,
+}
+
+impl Default for PlaneFitOptions {
+    fn default() -> Self {
+        PlaneFitOptions {
+            iterations: 20,
+            keep_fraction: 0.9,
+        }
+    }
+}
+
+/// Most vertices queried per refinement step while the three candidates are compared.
+pub const SEARCH_SAMPLES: usize = 4096;
+
+/// Fits the mirror plane of `mesh` (see the module doc): the principal-axis candidate with the
+/// smallest median mirror error after refinement.
+///
+/// Returns a plane with a unit normal. Deterministic. Cost: one k-d tree build, O(#V log #V),
+/// plus at most 3 · `iterations` queries of ≤ [`SEARCH_SAMPLES`] vertices and `iterations`
+/// queries of all #V vertices, O(log #V) each, in parallel.
+pub fn fit_mirror_plane(mesh: &TriMesh, opts: &PlaneFitOptions) -> Plane {
+    let index = PointIndex::new(mesh.positions());
+    let mut ws = MatchBuffers::new(mesh.n_vertices());
+    fit_with_index(mesh, &index, opts, &mut ws)
+}
+
+/// Fits the mirror plane of `mesh` with `opts.fit` ([`fit_mirror_plane`]) and derives the symmetry
+/// map from it with `opts` ([`super::derive_from_plane`]).
+///
+/// Returns the map, the plane and its errors. Cost: that of [`fit_mirror_plane`] plus one query
+/// per vertex; the k-d tree is built once.
+pub fn derive_auto(mesh: &TriMesh, opts: &DeriveOptions) -> DerivedSymmetry {
+    let index = PointIndex::new(mesh.positions());
+    let mut ws = MatchBuffers::new(mesh.n_vertices());
+    let plane = fit_with_index(mesh, &index, &opts.fit, &mut ws);
+    derive_with_index(mesh, &index, &plane, opts, &mut ws)
+}
+
+fn fit_with_index(
+    mesh: &TriMesh,
+    index: &PointIndex,
+    opts: &PlaneFitOptions,
+    ws: &mut MatchBuffers,
+) -> Plane {
+    let n = mesh.n_vertices();
+    let c = centroid(mesh);
+    let search_stride = n.div_ceil(SEARCH_SAMPLES).max(1);
+    let mut best: Option<((bool, f64), Plane)> = None;
+    for axis in principal_axes(mesh, c) {
+        let start = Plane {
+            normal: axis,
+            offset: dot(axis, c),
+        };
+        let plane = refine(mesh, index, start, search_stride, opts, ws);
+        let key = score(mesh, index, &plane, search_stride, ws);
+        if best.as_ref().map_or(true, |(k, _)| key < *k) {
+            best = Some((key, plane));
+        }
+    }
+    // Invariant: principal_axes returns three axes, so `best` was set.
+    let (_, plane) = best.expect("three candidates were scored");
+    if search_stride == 1 {
+        plane
+    } else {
+        refine(mesh, index, plane, 1, opts, ws)
+    }
+}
+
+/// The principal axes (unit, largest variance first) of the area-weighted vertex covariance
+/// about `c`; uniform weights when the surface has zero area. O(#V).
+fn principal_axes(mesh: &TriMesh, c: [f64; 3]) -> [[f64; 3]; 3] {
+    let mut cov = [[0.0; 3]; 3];
+    let uniform = mesh.total_area() <= 0.0;
+    for (k, p) in mesh.positions().iter().enumerate() {
+        let w = if uniform { 1.0 } else { mesh.vertex_areas()[k] };
+        add_outer(&mut cov, w, sub(*p, c), sub(*p, c));
+    }
+    let (_, vecs) = symmetric_eigen(cov);
+    [vecs[2], vecs[1], vecs[0]]
+}
+
+/// Refines `start` by trimmed ICP over the vertices `0, stride, 2·stride, …` (see the module
+/// doc). Stops when the plane moves less than 1e-12 (normal) and 1e-12 diagonals (offset).
+fn refine(
+    mesh: &TriMesh,
+    index: &PointIndex,
+    start: Plane,
+    stride: usize,
+    opts: &PlaneFitOptions,
+    ws: &mut MatchBuffers,
+) -> Plane {
+    let positions = mesh.positions();
+    let m = positions.len().div_ceil(stride);
+    let unit = diagonal_unit(mesh);
+    let uniform = mesh.total_area() <= 0.0;
+    let c = centroid(mesh);
+    let keep = opts.keep_fraction.clamp(f64::MIN_POSITIVE, 1.0);
+    let mut plane = start;
+    for _ in 0..opts.iterations {
+        index.match_reflected_strided(
+            positions,
+            stride,
+            &plane,
+            &mut ws.nearest[..m],
+            &mut ws.distance[..m],
+        );
+        let threshold = quantile(&ws.distance[..m], keep, &mut ws.scratch);
+        let mut sums = PairSums::default();
+        for q in 0..m {
+            if ws.distance[q] > threshold {
+                continue;
+            }
+            let i = q * stride;
+            let w = if uniform { 1.0 } else { mesh.vertex_areas()[i] };
+            let (xi, xj) = (positions[i], positions[ws.nearest[q] as usize]);
+            sums.add(w, sub(xi, c), sub(xj, c));
+        }
+        let Some(next) = sums.best_plane(c, plane.normal) else {
+            break;
+        };
+        let moved = norm(sub(next.normal, plane.normal));
+        let shifted = (next.offset - plane.offset).abs();
+        plane = next;
+        if moved <= 1e-12 && shifted <= 1e-12 * unit {
+            break;
+        }
+    }
+    plane
+}
+
+/// Ranking key of a candidate (smaller is better): whether most queried vertices are their own
+/// nearest mirror match (a degenerate plane), then the median mirror error in diagonals.
+fn score(
+    mesh: &TriMesh,
+    index: &PointIndex,
+    plane: &Plane,
+    stride: usize,
+    ws: &mut MatchBuffers,
+) -> (bool, f64) {
+    let positions = mesh.positions();
+    let m = positions.len().div_ceil(stride);
+    index.match_reflected_strided(
+        positions,
+        stride,
+        plane,
+        &mut ws.nearest[..m],
+        &mut ws.distance[..m],
+    );
+    let on_plane = (0..m)
+        .filter(|&q| ws.nearest[q] as usize == q * stride)
+        .count();
+    let unit = diagonal_unit(mesh);
+    ws.scratch.clear();
+    ws.scratch.extend(ws.distance[..m].iter().map(|d| d / unit));
+    (2 * on_plane > m, lower_median(&mut ws.scratch))
+}
+
+/// The value below which a fraction `keep` of `values` lies (the ⌈keep·len⌉-th smallest);
+/// `scratch` is reused. O(len).
+fn quantile(values: &[f64], keep: f64, scratch: &mut Vec<f64>) -> f64 {
+    if values.is_empty() {
+        return f64::INFINITY;
+    }
+    scratch.clear();
+    scratch.extend_from_slice(values);
+    let k = ((keep * values.len() as f64).ceil() as usize).clamp(1, values.len()) - 1;
+    *scratch.select_nth_unstable_by(k, f64::total_cmp).1
+}
+
+/// Weighted sums over matched pairs (x_i, x_j), coordinates relative to the centroid.
+#[derive(Default)]
+struct PairSums {
+    weight: f64,
+    mid: [f64; 3],
+    mid_mid: [[f64; 3]; 3],
+    diff_diff: [[f64; 3]; 3],
+}
+
+impl PairSums {
+    fn add(&mut self, w: f64, xi: [f64; 3], xj: [f64; 3]) {
+        let m = [
+            (xi[0] + xj[0]) / 2.0,
+            (xi[1] + xj[1]) / 2.0,
+            (xi[2] + xj[2]) / 2.0,
+        ];
+        let v = sub(xi, xj);
+        self.weight += w;
+        self.mid = [
+            self.mid[0] + w * m[0],
+            self.mid[1] + w * m[1],
+            self.mid[2] + w * m[2],
+        ];
+        add_outer(&mut self.mid_mid, w, m, m);
+        add_outer(&mut self.diff_diff, w, v, v);
+    }
+
+    /// The plane minimising the pairs' mirror error (module doc), with its normal on the side of
+    /// `previous`; `None` when the pairs have no weight. `c` is the centroid the sums are
+    /// relative to.
+    fn best_plane(&self, c: [f64; 3], previous: [f64; 3]) -> Option<Plane> {
+        if self.weight.is_nan() || self.weight <= 0.0 {
+            return None;
+        }
+        let mean = self.mid.map(|x| x / self.weight);
+        let mut a = [[0.0; 3]; 3];
+        for r in 0..3 {
+            for s in 0..3 {
+                let mid_cov = self.mid_mid[r][s] - self.weight * mean[r] * mean[s];
+                a[r][s] = 4.0 * mid_cov - self.diff_diff[r][s];
+            }
+        }
+        let (_, vecs) = symmetric_eigen(a);
+        let mut n = vecs[0];
+        if dot(n, previous) < 0.0 {
+            n = n.map(|x| -x);
+        }
+        let through = [c[0] + mean[0], c[1] + mean[1], c[2] + mean[2]];
+        Plane::through(through, n)
+    }
+}
+
+fn add_outer(acc: &mut [[f64; 3]; 3], w: f64, a: [f64; 3], b: [f64; 3]) {
+    for r in 0..3 {
+        for s in 0..3 {
+            acc[r][s] += w * a[r] * b[s];
+        }
+    }
+}
+
+fn norm(a: [f64; 3]) -> f64 {
+    dot(a, a).sqrt()
+}
