@@ -1,0 +1,375 @@
+//! Symmetry maps (paper §1.4): the text format and its errors, and maps derived from mirror
+//! planes on exactly symmetric procedural meshes, before and after a rigid motion.
+
+mod common;
+
+use std::path::Path;
+
+use meshpatch::shapes::{grid_plane, icosphere};
+use meshpatch::symmetry::{
+    derive_auto, derive_from_plane, fit_mirror_plane, parse_symmetry, parse_symmetry_for,
+    read_symmetry, write_symmetry, Axis, DeriveOptions, Plane, PlaneFitOptions, SymmetryError,
+    SymmetryMap,
+};
+use meshpatch::TriMesh;
+
+fn parse(text: &str) -> Result<SymmetryMap, SymmetryError> {
+    parse_symmetry(text, false, Path::new("m.sym.txt"))
+}
+
+fn parse_err(text: &str, one_based: bool) -> String {
+    match parse_symmetry(text, one_based, Path::new("m.sym.txt")) {
+        Ok(m) => panic!("expected an error, parsed {:?}", m.as_slice()),
+        Err(e) => e.to_string(),
+    }
+}
+
+// ---------------------------------------------------------------- text format
+
+#[test]
+fn parses_a_good_file_with_comments_and_trailing_blanks() {
+    let text = "# partner of each vertex\n2\n1 # on the plane\n0\n  4\r\n3\n\n\n";
+    let m = parse(text).unwrap();
+    assert_eq!(m.as_slice(), &[2, 1, 0, 4, 3]);
+    assert_eq!(m.len(), 5);
+    assert_eq!(m.n_self_symmetric(), 1);
+    assert!(m.is_self_symmetric(1));
+    assert!(!m.is_identity());
+}
+
+#[test]
+fn parses_one_based_files() {
+    let m = parse_symmetry("3\n2\n1\n", true, Path::new("m.txt")).unwrap();
+    assert_eq!(m.as_slice(), &[2, 1, 0]);
+}
+
+#[test]
+fn identity_files_and_maps() {
+    let m = parse("0\n1\n2\n3\n").unwrap();
+    assert!(m.is_identity());
+    assert_eq!(m, SymmetryMap::identity(4));
+    assert_eq!(m.n_self_symmetric(), 4);
+}
+
+#[test]
+fn not_a_number_names_file_and_line() {
+    assert_eq!(
+        parse_err("0\n1\nx2\n", false),
+        "m.sym.txt:3: 'x2' is not a vertex index"
+    );
+    assert_eq!(
+        parse_err("# c\n-1\n", false),
+        "m.sym.txt:2: '-1' is not a vertex index"
+    );
+    assert_eq!(
+        parse_err("0\n1 2\n", false),
+        "m.sym.txt:2: '1 2' is not a vertex index"
+    );
+    assert_eq!(
+        parse_err("+1\n0\n", false),
+        "m.sym.txt:1: '+1' is not a vertex index"
+    );
+}
+
+#[test]
+fn out_of_range_names_vertex_and_line() {
+    // Line 3 (after a comment line) holds vertex 1's partner.
+    assert_eq!(
+        parse_err("# header\n0\n30000\n2\n", false),
+        "m.sym.txt:3: vertex 1 maps to 30000 but the map has 3 vertices"
+    );
+    // In a one-based file the numbers are as written.
+    assert_eq!(
+        parse_err("1\n9\n", true),
+        "m.sym.txt:2: vertex 2 maps to 9 but the map has 2 vertices"
+    );
+    // Against a mesh, the count is the mesh's.
+    let e = parse_symmetry_for("0\n7\n2\n", false, Path::new("m.sym.txt"), 3).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "m.sym.txt:2: vertex 1 maps to 7 but the mesh has 3 vertices"
+    );
+}
+
+#[test]
+fn not_an_involution_names_first_vertex_and_line() {
+    // A 3-cycle: the first vertex already fails; a comment line shifts the line numbers.
+    assert_eq!(
+        parse_err("# cycle\n1\n2\n0\n", false),
+        "m.sym.txt:2: vertex 0 maps to 1, but vertex 1 maps to 2"
+    );
+    // Vertex 2 ↔ 9 is a valid pair, but vertex 4 (line 5) also maps to 9.
+    let mut lines: Vec<String> = (0..10).map(|i| i.to_string()).collect();
+    lines[2] = "9".into();
+    lines[4] = "9".into();
+    lines[9] = "2".into();
+    assert_eq!(
+        parse_err(&lines.join("\n"), false),
+        "m.sym.txt:5: vertex 4 maps to 9, but vertex 9 maps to 2"
+    );
+    // One-based: the same map written from 1.
+    let one: Vec<String> = lines
+        .iter()
+        .map(|l| (l.parse::<u32>().unwrap() + 1).to_string())
+        .collect();
+    assert_eq!(
+        parse_err(&one.join("\n"), true),
+        "m.sym.txt:5: vertex 5 maps to 10, but vertex 10 maps to 3"
+    );
+}
+
+#[test]
+fn zero_in_one_based_file() {
+    assert_eq!(
+        parse_err("2\n1\n0\n", true),
+        "m.sym.txt:3: index 0 in a one-based file (indices count from 1)"
+    );
+}
+
+#[test]
+fn blank_line_inside_the_file() {
+    assert_eq!(
+        parse_err("1\n0\n\n2\n", false),
+        "m.sym.txt:3: blank line before the last index (every vertex needs its own line)"
+    );
+}
+
+#[test]
+fn length_mismatch_with_the_mesh() {
+    let e = parse_symmetry_for("1\n0\n", false, Path::new("cat0.sym.txt"), 3).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "cat0.sym.txt has 2 lines, the mesh has 3 vertices"
+    );
+    let mesh = grid_plane(1, 1, 1.0, 1.0);
+    let e = SymmetryMap::identity(3).validate_for(&mesh).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "the symmetry map has 3 entries, the mesh has 4 vertices"
+    );
+    assert!(SymmetryMap::identity(4).validate_for(&mesh).is_ok());
+}
+
+#[test]
+fn write_then_read_round_trip() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("map.sym.txt");
+    let map = SymmetryMap::from_vec(vec![3, 1, 2, 0, 5, 4]).unwrap();
+    write_symmetry(&path, &map).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(&path).unwrap(),
+        "3\n1\n2\n0\n5\n4\n"
+    );
+    assert_eq!(read_symmetry(&path, false).unwrap(), map);
+    // Overwriting replaces the file; the directory holds no temporary left over.
+    write_symmetry(&path, &SymmetryMap::identity(2)).unwrap();
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), "0\n1\n");
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    let missing = dir.path().join("none.txt");
+    let e = read_symmetry(&missing, false).unwrap_err();
+    assert!(matches!(e, SymmetryError::Io { .. }), "{e}");
+}
+
+// ---------------------------------------------------------------- derived maps
+
+/// The icosphere deformed by a map that is odd in x and even otherwise, so it stays exactly
+/// mirror-symmetric about x = 0 and loses every other symmetry.
+fn lopsided_sphere() -> TriMesh {
+    let s = icosphere(3, 1.0);
+    let positions = s
+        .positions()
+        .iter()
+        .map(|&[x, y, z]| {
+            [
+                x * (1.0 + 0.3 * y),
+                1.4 * y + 0.2 * z * z,
+                0.8 * z + 0.3 * y * y + 0.1 * y,
+            ]
+        })
+        .collect();
+    TriMesh::new(positions, s.triangles().to_vec()).unwrap()
+}
+
+/// The exact x-mirror map: the vertex at (−x, y, z) for each vertex, found by exact comparison.
+fn exact_x_mirror(mesh: &TriMesh) -> Vec<u32> {
+    let p = mesh.positions();
+    p.iter()
+        .enumerate()
+        .map(|(i, a)| {
+            let hits: Vec<u32> = (0..p.len() as u32)
+                .filter(|&j| {
+                    let b = p[j as usize];
+                    b[0] == -a[0] && b[1] == a[1] && b[2] == a[2]
+                })
+                .collect();
+            assert_eq!(hits.len(), 1, "vertex {i} has {} exact mirrors", hits.len());
+            hits[0]
+        })
+        .collect()
+}
+
+fn rotate(axis: [f64; 3], angle: f64, p: [f64; 3]) -> [f64; 3] {
+    let l = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+    let k = [axis[0] / l, axis[1] / l, axis[2] / l];
+    let (s, c) = angle.sin_cos();
+    let kp = k[0] * p[0] + k[1] * p[1] + k[2] * p[2];
+    let cross = [
+        k[1] * p[2] - k[2] * p[1],
+        k[2] * p[0] - k[0] * p[2],
+        k[0] * p[1] - k[1] * p[0],
+    ];
+    [0, 1, 2].map(|i| p[i] * c + cross[i] * s + k[i] * kp * (1.0 - c))
+}
+
+#[test]
+fn icosphere_is_exactly_closed_under_x_negation() {
+    let s = icosphere(3, 1.0);
+    let map = exact_x_mirror(&s);
+    let m = SymmetryMap::from_vec(map).unwrap();
+    // The vertices with x = 0 are exactly the self-symmetric ones.
+    let on_plane = s.positions().iter().filter(|p| p[0] == 0.0).count();
+    assert_eq!(m.n_self_symmetric(), on_plane);
+    assert!(on_plane > 0);
+}
+
+#[test]
+fn derive_from_plane_on_exactly_symmetric_mesh() {
+    let mesh = lopsided_sphere();
+    let expected = exact_x_mirror(&mesh);
+    let plane = Plane::axis(Axis::X, &mesh);
+    // The surface centroid lies on the mirror plane (up to rounding).
+    assert!(plane.offset.abs() < 1e-14, "offset {}", plane.offset);
+    let d = derive_from_plane(&mesh, &plane, &DeriveOptions::default());
+    assert_eq!(d.map.as_slice(), expected.as_slice());
+    assert_eq!(d.n_unmatched, 0);
+    let on_plane = mesh.positions().iter().filter(|p| p[0] == 0.0).count();
+    assert_eq!(d.n_on_plane, on_plane);
+    assert_eq!(d.map.n_self_symmetric(), on_plane);
+    assert!(d.max_error < 1e-14 && d.median_error <= d.max_error);
+    // Involution, checked independently.
+    for i in 0..mesh.n_vertices() as u32 {
+        assert_eq!(d.map.partner(d.map.partner(i)), i);
+    }
+}
+
+#[test]
+fn derive_from_plane_on_a_centred_grid() {
+    // 8 × 3 grid over [−2, 2] × [0, 1]: vertex (i, j) mirrors to (8 − i, j).
+    let g = grid_plane(8, 3, 4.0, 1.0);
+    let moved = g
+        .positions()
+        .iter()
+        .map(|p| [p[0] - 2.0, p[1], p[2]])
+        .collect();
+    let mesh = TriMesh::new(moved, g.triangles().to_vec()).unwrap();
+    let d = derive_from_plane(
+        &mesh,
+        &Plane::axis(Axis::X, &mesh),
+        &DeriveOptions::default(),
+    );
+    for j in 0..4u32 {
+        for i in 0..9u32 {
+            assert_eq!(
+                d.map.partner(j * 9 + i),
+                j * 9 + (8 - i),
+                "vertex ({i}, {j})"
+            );
+        }
+    }
+    assert_eq!(d.n_on_plane, 4);
+    assert!(d.max_error < 1e-15);
+    // Automatic: the grid's own plane (z = 0) maps every vertex to itself and is not chosen.
+    let auto = derive_auto(&mesh, &DeriveOptions::default());
+    assert!(auto.plane.normal[2].abs() < 1e-12, "{:?}", auto.plane);
+    assert!(auto.median_error < 1e-12 && auto.n_unmatched == 0);
+    assert!(auto.map.n_self_symmetric() < mesh.n_vertices() / 2);
+}
+
+#[test]
+fn tolerance_rejects_far_matches() {
+    let mesh = lopsided_sphere();
+    let expected = exact_x_mirror(&mesh);
+    let diag = mesh.diagonal();
+    // Move one off-plane vertex by 0.002 diagonals along y (well below an edge length).
+    let v = (0..mesh.n_vertices())
+        .find(|&i| mesh.positions()[i][0] > 0.3)
+        .unwrap();
+    let mut positions = mesh.positions().to_vec();
+    positions[v][1] += 0.002 * diag;
+    let bumped = TriMesh::new(positions, mesh.triangles().to_vec()).unwrap();
+    let plane = Plane {
+        normal: [1.0, 0.0, 0.0],
+        offset: 0.0,
+    };
+    let loose = derive_from_plane(&bumped, &plane, &DeriveOptions::default());
+    assert_eq!(loose.map.as_slice(), expected.as_slice());
+    assert!(
+        (loose.max_error - 0.002).abs() < 1e-9,
+        "{}",
+        loose.max_error
+    );
+    let strict = DeriveOptions {
+        tolerance: Some(0.001),
+        ..DeriveOptions::default()
+    };
+    let tight = derive_from_plane(&bumped, &plane, &strict);
+    assert_eq!(tight.n_unmatched, 2);
+    assert!(tight.map.is_self_symmetric(v as u32));
+    assert!(tight.map.is_self_symmetric(expected[v]));
+    assert!(tight.max_error < 1e-14);
+}
+
+#[test]
+fn derive_auto_after_a_rigid_motion() {
+    let mesh = lopsided_sphere();
+    let expected = exact_x_mirror(&mesh);
+    let (axis, angle, t) = ([0.3, -0.5, 0.8], 0.7, [0.4, -1.2, 2.5]);
+    let moved: Vec<[f64; 3]> = mesh
+        .positions()
+        .iter()
+        .map(|&p| {
+            let r = rotate(axis, angle, p);
+            [r[0] + t[0], r[1] + t[1], r[2] + t[2]]
+        })
+        .collect();
+    let moved = TriMesh::new(moved, mesh.triangles().to_vec()).unwrap();
+    // The plane x = 0 moved: normal R e_x, through t.
+    let truth = Plane::through(t, rotate(axis, angle, [1.0, 0.0, 0.0])).unwrap();
+    let d = derive_auto(&moved, &DeriveOptions::default());
+    assert!(
+        d.plane.approx_eq(&truth, 1e-6),
+        "{:?} vs {truth:?}",
+        d.plane
+    );
+    assert_eq!(d.map.as_slice(), expected.as_slice());
+    assert_eq!(d.n_unmatched, 0);
+    assert!(d.max_error < 1e-12, "{}", d.max_error);
+    let fitted = fit_mirror_plane(&moved, &PlaneFitOptions::default());
+    assert_eq!(fitted, d.plane);
+}
+
+// ---------------------------------------------------------------- shared data
+
+#[test]
+fn shared_symmetry_files_are_involutions() {
+    let cases = [
+        ("tosca/cat0.sym.txt", 27_894, 414),
+        ("tosca/dog0.sym.txt", 25_290, 458),
+        ("tosca/horse0.sym.txt", 19_248, 352),
+        ("spot/spot_triangulated.sym.txt", 2_930, 120),
+        ("face/canonical_face_model.sym.txt", 468, 28),
+    ];
+    // Vertex counts from ../shared/README.md; self-symmetric counts as found in the files.
+    for (rel, n, n_fixed) in cases {
+        let Some(path) = common::shared(rel) else {
+            return;
+        };
+        let text = std::fs::read_to_string(&path).unwrap();
+        let map = parse_symmetry_for(&text, false, &path, n).unwrap();
+        assert_eq!(map.len(), n);
+        let fixed = map.n_self_symmetric();
+        eprintln!("{rel}: {n} vertices, {fixed} self-symmetric");
+        assert_eq!(fixed, n_fixed, "{rel}");
+        assert!(!map.is_identity());
+    }
+}
