@@ -1,0 +1,536 @@
+//! Wavefront OBJ reader and writer (the paper's face and Spot meshes with their texture
+//! coordinates, §4: texture stitching needs the UVs of every corner).
+//!
+//! The reader is written by hand rather than with the `tobj` crate: tobj (4.x) splits the
+//! file into one model per `o`/`g`/`usemtl` block and re-indexes each model's positions in
+//! order of first use by its faces (`export_faces_multi_index` keeps a per-model index map),
+//! so it neither keeps one vertex per `v` line in file order nor keeps unreferenced vertices.
+//! Our symmetry maps (`*.sym.txt`) and geodesic references are indexed by the `v` order, so the
+//! order must be exact.
+//!
+//! Read: `v x y z [w]` and `v x y z r g b` (colours 0–1 become
+//! [`Attributes::vertex_colors`]); `vt u [v [w]]`; `f` corners `a`, `a/b`, `a//c`, `a/b/c` with
+//! positive (1-based) or negative (relative) indices, polygons fan-triangulated. When every
+//! face has texture indices they become [`Attributes::corner_uvs`] (3 per triangle), so a
+//! position keeps one vertex even where UVs differ across a seam. Normals, groups, objects,
+//! smoothing groups and materials are ignored (a missing `.mtl` never matters); `l`/`p`
+//! elements and free-form statements are skipped with a warning.
+//!
+//! Write: [`encode_obj`] / [`write_obj`] emit `v` lines (with colours when present), `vt` lines
+//! from vertex UVs or (deduplicated) corner UVs, and `f` lines. Scalar fields are not written
+//! (OBJ has no place for them; use PLY).
+
+use super::assemble::{fan, fan_corners, finish, repeated_vertex, RawMesh};
+use super::atomic::write_atomic;
+use super::text::{lines, parse_error, parse_f64, parse_i64, show, tokens};
+use crate::error::MeshError;
+use crate::mesh::{Attributes, LoadedMesh, TriMesh};
+use std::collections::HashMap;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Marker for "no texture coordinate" on a corner.
+const NO_VT: u32 = u32::MAX;
+
+/// Parses OBJ data. `bytes`: the whole file; `path`: names the input in messages only.
+///
+/// Returns the mesh with one vertex per `v` line in file order, per-vertex colours when every
+/// `v` line has valid ones, per-corner UVs (3·#F) when every face has texture indices, and the
+/// warnings (polygons triangulated, skipped statements, then [`crate::mesh::validate`]'s).
+/// Errors ([`MeshError::Parse`] with the line): bad number, non-finite coordinate, a face with
+/// fewer than 3 corners, index 0 or out of range (positive or negative), a repeated vertex in a
+/// face, a face mixing corners with and without texture indices.
+/// Cost: O(bytes.len()) plus [`crate::TriMesh::new`].
+pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
+    let raw = ObjReader::new(path).read(bytes)?;
+    finish(raw, path)
+}
+
+/// The largest positive index seen so far and where (forward references are allowed, so
+/// positive indices are checked once all lines are read).
+#[derive(Debug, Default, Clone, Copy)]
+struct MaxRef {
+    index: u64,
+    line: usize,
+    face: usize,
+}
+
+/// Parser state while reading lines.
+struct ObjReader<'p> {
+    path: &'p Path,
+    raw: RawMesh,
+    colors: Vec<[f64; 3]>,
+    texcoords: Vec<[f64; 2]>,
+    /// Texture index of each triangle corner, [`NO_VT`] when the face has none.
+    corner_vt: Vec<u32>,
+    n_faces: usize,
+    faces_without_vt: usize,
+    n_polygons: usize,
+    max_v: MaxRef,
+    max_vt: MaxRef,
+    skipped_elements: usize,
+    skipped_statements: usize,
+    first_skipped: Option<(usize, String)>,
+    poly: Vec<u32>,
+    poly_vt: Vec<u32>,
+    scratch: Vec<u32>,
+}
+
+/// Which index list of a face corner is being resolved.
+#[derive(Clone, Copy)]
+enum IndexKind {
+    Vertex,
+    Texture,
+}
+
+impl IndexKind {
+    fn name(self) -> &'static str {
+        match self {
+            IndexKind::Vertex => "vertex",
+            IndexKind::Texture => "texture coordinate",
+        }
+    }
+    fn plural(self) -> &'static str {
+        match self {
+            IndexKind::Vertex => "vertices",
+            IndexKind::Texture => "texture coordinates",
+        }
+    }
+}
+
+impl<'p> ObjReader<'p> {
+    fn new(path: &'p Path) -> ObjReader<'p> {
+        ObjReader {
+            path,
+            raw: RawMesh::default(),
+            colors: Vec::new(),
+            texcoords: Vec::new(),
+            corner_vt: Vec::new(),
+            n_faces: 0,
+            faces_without_vt: 0,
+            n_polygons: 0,
+            max_v: MaxRef::default(),
+            max_vt: MaxRef::default(),
+            skipped_elements: 0,
+            skipped_statements: 0,
+            first_skipped: None,
+            poly: Vec::new(),
+            poly_vt: Vec::new(),
+            scratch: Vec::new(),
+        }
+    }
+
+    fn err(&self, line: usize, message: String) -> MeshError {
+        parse_error(self.path, line, message)
+    }
+
+    /// Reads every line, then checks forward references and assembles attributes.
+    fn read(mut self, bytes: &[u8]) -> Result<RawMesh, MeshError> {
+        for (line, text) in lines(bytes, b'#') {
+            let mut toks = tokens(text);
+            let Some(key) = toks.next() else { continue };
+            match key {
+                b"v" => self.vertex(toks, line)?,
+                b"vt" => self.texcoord(toks, line)?,
+                b"f" | b"fo" => self.face(toks, line)?,
+                b"vn" | b"vp" | b"o" | b"g" | b"s" | b"usemtl" | b"mtllib" | b"usemap"
+                | b"maplib" | b"mg" | b"lod" | b"shadow_obj" | b"trace_obj" => {}
+                b"l" | b"p" => self.skipped_elements += 1,
+                other => {
+                    self.skipped_statements += 1;
+                    if self.first_skipped.is_none() {
+                        self.first_skipped = Some((line, show(other)));
+                    }
+                }
+            }
+        }
+        self.check_forward_refs()?;
+        self.into_raw()
+    }
+
+    /// `v x y z [w]` or `v x y z r g b [a]`.
+    fn vertex<'a>(
+        &mut self,
+        toks: impl Iterator<Item = &'a [u8]>,
+        line: usize,
+    ) -> Result<(), MeshError> {
+        let mut vals = [0.0f64; 7];
+        let mut n = 0;
+        for tok in toks {
+            if n == vals.len() {
+                return Err(self.err(line, "more than 7 values on a 'v' line".to_string()));
+            }
+            vals[n] = parse_f64(tok).ok_or_else(|| {
+                self.err(line, format!("expected a number, found '{}'", show(tok)))
+            })?;
+            n += 1;
+        }
+        if n < 3 {
+            return Err(self.err(line, format!("'v' line has {n} values, at least 3 needed")));
+        }
+        let index = self.raw.positions.len();
+        if let Some(bad) = vals[..3].iter().find(|x| !x.is_finite()) {
+            return Err(self.err(
+                line,
+                format!("vertex {index} has a non-finite coordinate {bad}"),
+            ));
+        }
+        self.raw.positions.push([vals[0], vals[1], vals[2]]);
+        if n >= 6 {
+            // Only colours of complete runs are kept: a vertex without one breaks the run.
+            if self.colors.len() == index {
+                self.colors.push([vals[3], vals[4], vals[5]]);
+            }
+        }
+        Ok(())
+    }
+
+    /// `vt u [v [w]]`.
+    fn texcoord<'a>(
+        &mut self,
+        toks: impl Iterator<Item = &'a [u8]>,
+        line: usize,
+    ) -> Result<(), MeshError> {
+        let mut uv = [0.0f64; 2];
+        let mut n = 0;
+        for tok in toks.take(3) {
+            let x = parse_f64(tok)
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| self.err(line, format!("bad texture coordinate '{}'", show(tok))))?;
+            if n < 2 {
+                uv[n] = x;
+            }
+            n += 1;
+        }
+        if n == 0 {
+            return Err(self.err(line, "'vt' line without values".to_string()));
+        }
+        self.texcoords.push(uv);
+        Ok(())
+    }
+
+    /// `f c1 c2 c3 ...` with corners `v`, `v/t`, `v//n`, `v/t/n`.
+    fn face<'a>(
+        &mut self,
+        toks: impl Iterator<Item = &'a [u8]>,
+        line: usize,
+    ) -> Result<(), MeshError> {
+        let face = self.n_faces;
+        self.n_faces += 1;
+        self.poly.clear();
+        self.poly_vt.clear();
+        for tok in toks {
+            let mut parts = tok.split(|&b| b == b'/');
+            let v = parts.next().unwrap_or(&[]);
+            let vi = self.resolve(v, IndexKind::Vertex, face, line)?;
+            self.poly.push(vi);
+            match parts.next() {
+                Some(t) if !t.is_empty() => {
+                    let ti = self.resolve(t, IndexKind::Texture, face, line)?;
+                    self.poly_vt.push(ti);
+                }
+                _ => {}
+            }
+        }
+        let n = self.poly.len();
+        if n < 3 {
+            return Err(self.err(
+                line,
+                format!("face {face} has {n} vertices, at least 3 are needed"),
+            ));
+        }
+        if let Some(v) = repeated_vertex(&self.poly, &mut self.scratch) {
+            return Err(self.err(line, format!("face {face} repeats vertex {}", v as u64 + 1)));
+        }
+        match self.poly_vt.len() {
+            0 => {
+                self.faces_without_vt += 1;
+                self.corner_vt
+                    .resize(self.corner_vt.len() + 3 * (n - 2), NO_VT);
+            }
+            k if k == n => fan_corners(&self.poly_vt, &mut self.corner_vt),
+            k => {
+                return Err(self.err(
+                    line,
+                    format!("face {face}: {k} of its {n} corners have texture coordinates"),
+                ))
+            }
+        }
+        self.n_polygons += usize::from(n > 3);
+        fan(&self.poly, &mut self.raw.triangles);
+        Ok(())
+    }
+
+    /// Resolves a 1-based or negative (relative) index to 0-based.
+    fn resolve(
+        &mut self,
+        tok: &[u8],
+        kind: IndexKind,
+        face: usize,
+        line: usize,
+    ) -> Result<u32, MeshError> {
+        let (defined, max) = match kind {
+            IndexKind::Vertex => (self.raw.positions.len() as u64, &mut self.max_v),
+            IndexKind::Texture => (self.texcoords.len() as u64, &mut self.max_vt),
+        };
+        let what = kind.name();
+        let i = parse_i64(tok).ok_or_else(|| {
+            parse_error(
+                self.path,
+                line,
+                format!(
+                    "face {face}: expected a {what} index, found '{}'",
+                    show(tok)
+                ),
+            )
+        })?;
+        if i > 0 {
+            let i = i as u64;
+            if i > u32::MAX as u64 {
+                return Err(parse_error(
+                    self.path,
+                    line,
+                    format!("face {face} refers to {what} {i}, beyond the 2^32 limit"),
+                ));
+            }
+            if i > max.index {
+                *max = MaxRef {
+                    index: i,
+                    line,
+                    face,
+                };
+            }
+            return Ok((i - 1) as u32);
+        }
+        if i == 0 {
+            return Err(parse_error(
+                self.path,
+                line,
+                format!("face {face} uses {what} index 0 (OBJ indices start at 1)"),
+            ));
+        }
+        let back = i.unsigned_abs();
+        if back > defined {
+            return Err(parse_error(
+                self.path,
+                line,
+                format!(
+                    "face {face} refers to {what} {i} (relative) but only {defined} {} \
+                     precede it",
+                    kind.plural()
+                ),
+            ));
+        }
+        Ok((defined - back) as u32)
+    }
+
+    /// Positive indices may refer ahead; once all lines are read they must exist.
+    fn check_forward_refs(&self) -> Result<(), MeshError> {
+        let n_v = self.raw.positions.len() as u64;
+        if self.max_v.index > n_v {
+            let m = self.max_v;
+            return Err(self.err(
+                m.line,
+                format!(
+                    "face {} refers to vertex {} but there are {n_v} vertices",
+                    m.face, m.index
+                ),
+            ));
+        }
+        let n_vt = self.texcoords.len() as u64;
+        if self.max_vt.index > n_vt {
+            let m = self.max_vt;
+            return Err(self.err(
+                m.line,
+                format!(
+                    "face {} refers to texture coordinate {} but there are {n_vt}",
+                    m.face, m.index
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Turns the collected colours and corner texture indices into attributes and warnings.
+    fn into_raw(mut self) -> Result<RawMesh, MeshError> {
+        let n_v = self.raw.positions.len();
+        if !self.colors.is_empty() {
+            let in_range = self
+                .colors
+                .iter()
+                .flatten()
+                .all(|c| c.is_finite() && (0.0..=1.0).contains(c));
+            if self.colors.len() == n_v && in_range {
+                let c = self.colors.iter().map(|c| c.map(|x| x as f32)).collect();
+                self.raw.attributes.vertex_colors = Some(c);
+            } else {
+                let why = if in_range {
+                    "not every 'v' line has one"
+                } else {
+                    "values outside 0..1"
+                };
+                self.raw.warn(format!("vertex colours ignored: {why}"));
+            }
+        }
+        if self.n_faces > 0 && self.faces_without_vt == 0 {
+            let uvs = self
+                .corner_vt
+                .iter()
+                .map(|&t| self.texcoords[t as usize])
+                .collect();
+            self.raw.attributes.corner_uvs = Some(uvs);
+        } else if self.faces_without_vt < self.n_faces {
+            self.raw.warn(format!(
+                "texture coordinates ignored: {} of {} faces have none",
+                self.faces_without_vt, self.n_faces
+            ));
+        }
+        if self.n_polygons > 0 {
+            self.raw.warn(format!(
+                "{} polygon(s) with more than 3 vertices fan-triangulated",
+                self.n_polygons
+            ));
+        }
+        if self.skipped_elements > 0 {
+            self.raw.warn(format!(
+                "{} line/point element(s) ('l', 'p') ignored",
+                self.skipped_elements
+            ));
+        }
+        if let Some((line, key)) = &self.first_skipped {
+            let msg = format!(
+                "{} unsupported statement(s) ignored, the first is '{key}' on line {line}",
+                self.skipped_statements
+            );
+            self.raw.warn(msg);
+        }
+        Ok(self.raw)
+    }
+}
+
+/// Encodes `mesh` and `attrs` as OBJ text: `v x y z [r g b]` per vertex; `vt` lines from
+/// `attrs.vertex_uvs` (one per vertex) or else `attrs.corner_uvs` (distinct values, first-seen
+/// order); `f a b c` or `f a/t b/t c/t`. Numbers use Rust's shortest round-trip formatting, so
+/// reading the text back gives bit-identical positions and UVs. Scalar fields are not written.
+///
+/// Errors: [`MeshError::Invalid`] when an attribute has the wrong length.
+/// Cost: O(#V + #F) time and output size.
+pub fn encode_obj(mesh: &TriMesh, attrs: &Attributes) -> Result<String, MeshError> {
+    attrs.check(mesh.n_vertices(), mesh.n_faces())?;
+    let mut out = String::with_capacity(40 * mesh.n_vertices() + 30 * mesh.n_faces());
+    out.push_str("# written by meshpatch\n");
+    for (i, p) in mesh.positions().iter().enumerate() {
+        // Writing to a String cannot fail.
+        let _ = write!(out, "v {} {} {}", p[0], p[1], p[2]);
+        if let Some(c) = &attrs.vertex_colors {
+            let _ = write!(out, " {} {} {}", c[i][0], c[i][1], c[i][2]);
+        }
+        out.push('\n');
+    }
+    let corner_tex = write_texcoords(&mut out, mesh, attrs);
+    for (f, t) in mesh.triangles().iter().enumerate() {
+        out.push('f');
+        for k in 0..3 {
+            let _ = match &corner_tex {
+                Some(ct) => write!(out, " {}/{}", t[k] + 1, ct[3 * f + k] + 1),
+                None => write!(out, " {}", t[k] + 1),
+            };
+        }
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+/// Writes the `vt` lines and returns the 0-based texture index of every corner (3·#F), or
+/// `None` when there are no UVs.
+fn write_texcoords(out: &mut String, mesh: &TriMesh, attrs: &Attributes) -> Option<Vec<u32>> {
+    if let Some(uvs) = &attrs.vertex_uvs {
+        for uv in uvs {
+            let _ = writeln!(out, "vt {} {}", uv[0], uv[1]);
+        }
+        return Some(mesh.triangles().iter().flatten().copied().collect());
+    }
+    let uvs = attrs.corner_uvs.as_ref()?;
+    let mut index: HashMap<[u64; 2], u32> = HashMap::new();
+    let mut corner = Vec::with_capacity(uvs.len());
+    for uv in uvs {
+        let key = [uv[0].to_bits(), uv[1].to_bits()];
+        let next = index.len() as u32;
+        let t = *index.entry(key).or_insert_with(|| {
+            let _ = writeln!(out, "vt {} {}", uv[0], uv[1]);
+            next
+        });
+        corner.push(t);
+    }
+    Some(corner)
+}
+
+/// Writes `mesh` and `attrs` to `path` as OBJ ([`encode_obj`]), atomically ([`write_atomic`]).
+///
+/// Errors: [`MeshError::Invalid`] for attributes of the wrong length, [`MeshError::Io`] naming
+/// `path` when writing fails (no partial file remains). Cost: O(#V + #F).
+pub fn write_obj(path: &Path, mesh: &TriMesh, attrs: &Attributes) -> Result<(), MeshError> {
+    let text = encode_obj(mesh, attrs).map_err(|e| e.in_file(path))?;
+    write_atomic(path, text.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(s: &str) -> Result<LoadedMesh, MeshError> {
+        parse_obj(s.as_bytes(), Path::new("t.obj"))
+    }
+
+    #[test]
+    fn negative_indices_quads_and_corner_uvs() {
+        let m = parse(
+            "mtllib missing.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n\
+             vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl x\nf -4/-4 -3/-3 -2/-2 -1/-1\n",
+        )
+        .expect("valid");
+        assert_eq!(m.mesh.triangles(), &[[0, 1, 2], [0, 2, 3]]);
+        assert_eq!(
+            m.attributes.corner_uvs.expect("uvs"),
+            vec![
+                [0.0, 0.0],
+                [1.0, 0.0],
+                [1.0, 1.0],
+                [0.0, 0.0],
+                [1.0, 1.0],
+                [0.0, 1.0]
+            ]
+        );
+    }
+
+    #[test]
+    fn colours_and_normal_only_corners() {
+        let m =
+            parse("v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 0.5\nvn 0 0 1\nf 1//1 2//1 3//1\n")
+                .expect("valid");
+        assert_eq!(
+            m.attributes.vertex_colors.expect("colours"),
+            vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.5]]
+        );
+        assert!(m.attributes.corner_uvs.is_none());
+    }
+
+    #[test]
+    fn errors_name_the_line() {
+        let e = parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n").expect_err("relative");
+        assert_eq!(
+            e.to_string(),
+            "t.obj:4: face 0 refers to vertex -4 (relative) but only 3 vertices precede it"
+        );
+        let e = parse("v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 2 9\n").expect_err("forward");
+        assert_eq!(
+            e.to_string(),
+            "t.obj:5: face 0 refers to vertex 9 but there are 3 vertices"
+        );
+        let e = parse("v 0 0 0\nv 1 0 0\nf 1 2\n").expect_err("two");
+        assert_eq!(
+            e.to_string(),
+            "t.obj:3: face 0 has 2 vertices, at least 3 are needed"
+        );
+    }
+}

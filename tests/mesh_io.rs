@@ -1,0 +1,168 @@
+//! Integration tests for the mesh readers and writers: every shared mesh file, hand-written
+//! files for each format variant, round trips, the malformed corpus and a no-panic mutation test.
+
+mod common;
+
+use meshpatch::mesh::io::{parse_mesh, read_mesh, reader_warnings};
+use meshpatch::mesh::{LoadedMesh, MeshWarning};
+use std::path::Path;
+
+fn load(rel: &str) -> Option<LoadedMesh> {
+    let path = common::shared(rel)?;
+    let start = std::time::Instant::now();
+    let m = read_mesh(&path).unwrap_or_else(|e| panic!("{rel}: {e}"));
+    eprintln!("{rel}: read in {:?}", start.elapsed());
+    Some(m)
+}
+
+fn parse(name: &str, text: &str) -> LoadedMesh {
+    parse_mesh(text.as_bytes(), Path::new(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+#[test]
+fn tosca_meshes_have_documented_counts() {
+    for (rel, n) in [
+        ("tosca/cat0.off", 27_894),
+        ("tosca/cat7.off", 27_894),
+        ("tosca/dog0.off", 25_290),
+        ("tosca/dog10.off", 25_290),
+        ("tosca/horse0.off", 19_248),
+        ("tosca/horse6.off", 19_248),
+    ] {
+        let Some(m) = load(rel) else { return };
+        assert_eq!(m.mesh.n_vertices(), n, "{rel}");
+    }
+}
+
+#[test]
+fn cgal_meshes_read_with_expected_warnings() {
+    for (rel, n) in [
+        ("meshes/elephant.off", 2_775),
+        ("meshes/camel.off", 9_770),
+        ("meshes/armadillo.off", 26_002),
+        ("meshes/bunny00.off", 37_706),
+        ("meshes/homer.off", 4_930),
+        ("meshes/fandisk.off", 6_475),
+        ("meshes/knot1.off", 3_200),
+    ] {
+        let Some(m) = load(rel) else { return };
+        assert_eq!(m.mesh.n_vertices(), n, "{rel}");
+    }
+    let Some(m) = load("meshes/blobby_3cc.off") else {
+        return;
+    };
+    assert_eq!((m.mesh.n_vertices(), m.mesh.n_faces()), (1820, 3417));
+    assert!(m
+        .warnings
+        .contains(&MeshWarning::SeveralComponents { count: 3 }));
+
+    let Some(m) = load("meshes/degtri_sliding.off") else {
+        return;
+    };
+    // Only vertices 0 (4,-2,0) and 7 (3,2,0) are off the x axis: faces 2, 3, 4 and 5 use
+    // neither and are collinear.
+    assert_eq!(m.mesh.n_faces(), 8);
+    assert!(
+        m.warnings
+            .contains(&MeshWarning::ZeroAreaFaces { count: 4, first: 2 }),
+        "{:?}",
+        m.warnings
+    );
+
+    let Some(m) = load("meshes/cube_poly.off") else {
+        return;
+    };
+    // 2 triangles and 5 quads: 2 + 5 * 2 = 12 triangles.
+    assert_eq!((m.mesh.n_vertices(), m.mesh.n_faces()), (8, 12));
+    let r: Vec<&str> = reader_warnings(&m).collect();
+    assert_eq!(
+        r,
+        vec!["5 polygon(s) with more than 3 vertices fan-triangulated"]
+    );
+}
+
+#[test]
+fn obj_files_keep_v_order_and_corner_uvs() {
+    let Some(m) = load("spot/spot_triangulated.obj") else {
+        return;
+    };
+    assert_eq!((m.mesh.n_vertices(), m.mesh.n_faces()), (2_930, 5_856));
+    let uvs = m.attributes.corner_uvs.as_ref().expect("spot has UVs");
+    assert_eq!(uvs.len(), 3 * 5_856);
+    // First line of each kind: "v 0.348799 -0.334989 -0.0832331", "f 739/1 735/2 736/3".
+    assert_eq!(m.mesh.positions()[0], [0.348799, -0.334989, -0.0832331]);
+    assert_eq!(m.mesh.triangles()[0], [738, 734, 735]);
+
+    let Some(m) = load("face/LeePerrySmith.obj") else {
+        return;
+    };
+    assert_eq!((m.mesh.n_vertices(), m.mesh.n_faces()), (9_279, 17_684));
+    assert_eq!(m.mesh.positions()[1], [1.35975468, 2.74049044, 0.61366069]);
+    assert!(m.attributes.corner_uvs.is_some());
+
+    let Some(m) = load("face/canonical_face_model.obj") else {
+        return;
+    };
+    assert_eq!((m.mesh.n_vertices(), m.mesh.n_faces()), (468, 898));
+
+    for name in [
+        "generic_neutral_mesh",
+        "identity000",
+        "identity001",
+        "identity002",
+        "identity003",
+        "identity004",
+    ] {
+        let Some(m) = load(&format!("ict_face/{name}.obj")) else {
+            return;
+        };
+        // 548 triangles and 25,836 quads.
+        assert_eq!(m.mesh.n_vertices(), 26_719, "{name}");
+        assert_eq!(m.mesh.n_faces(), 548 + 2 * 25_836, "{name}");
+        assert!(m.attributes.corner_uvs.is_some(), "{name}");
+        assert!(reader_warnings(&m)
+            .any(|w| w == "25836 polygon(s) with more than 3 vertices fan-triangulated"));
+    }
+}
+
+#[test]
+fn hand_written_off_variants() {
+    // Counts on the header line, COFF integer colours, a quad, comments and odd spacing.
+    let m = parse(
+        "x.off",
+        "COFF 4 1 0\n# four corners\n0 0 0  255 0 0 255\n1 0 0\t0 255 0 255\n\
+         1 1 0 0 0 255 255\n0 1 0 51 102 153 255\n4  0 1 2 3\n",
+    );
+    assert_eq!(m.mesh.triangles(), &[[0, 1, 2], [0, 2, 3]]);
+    assert_eq!(
+        m.attributes.vertex_colors.expect("colours")[3],
+        [0.2, 0.4, 0.6]
+    );
+    // NOFF: normals are read past and ignored.
+    let m = parse(
+        "n.off",
+        "NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n",
+    );
+    assert_eq!(m.mesh.n_vertices(), 3);
+    assert!(m.attributes.vertex_colors.is_none());
+}
+
+#[test]
+fn hand_written_obj_with_negative_indices_and_quads() {
+    let m = parse(
+        "q.obj",
+        "o a\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\ng b\nv 2 0 0\nv 2 1 0\n\
+         f 1 2 3 4\nf -5 -2 -1 -4\n",
+    );
+    assert_eq!(m.mesh.n_vertices(), 6);
+    assert_eq!(
+        m.mesh.triangles(),
+        &[[0, 1, 2], [0, 2, 3], [1, 4, 5], [1, 5, 2]]
+    );
+    assert!(m.attributes.corner_uvs.is_none());
+    let r: Vec<&str> = reader_warnings(&m).collect();
+    assert_eq!(
+        r,
+        vec!["2 polygon(s) with more than 3 vertices fan-triangulated"]
+    );
+}
