@@ -1,8 +1,5 @@
-//! Procedural meshes owned by the project: the built-in default inputs and the test fixtures.
-//!
-//! Every generator is deterministic and returns a valid [`TriMesh`]. Shapes that are bilaterally
-//! symmetric by construction also return their exact vertex symmetry map (paper §1.4: each
-//! vertex i has a partner i'), so symmetry can be checked vertex by vertex.
+//! Simple closed and open primitives: a flat grid (an open disc-like test fixture) and the
+//! icosphere (genus 0, mirror-symmetric about every coordinate plane, the base of many tests).
 
 use crate::mesh::TriMesh;
 
