@@ -17,6 +17,7 @@
 pub mod error;
 pub mod geodesic;
 pub mod mesh;
+pub mod render;
 pub mod shapes;
 
 pub use error::MeshError;
