@@ -32,14 +32,17 @@ pub const CREATURE_DEFAULT_RESOLUTION: u32 = 2;
 const VOXEL: f64 = 0.1;
 
 /// The creature at `resolution` r = number of Catmull–Clark levels (clamped to 0..=4):
-/// r = 0 is the blocky voxel model with each square split into four triangles around its centre
-/// (1,026 vertices), r = 1 has 2,050, r = 2 ([`CREATURE_DEFAULT_RESOLUTION`]) 8,194, r = 3 32,770,
-/// r = 4 131,074; the triangle count is 2 (#V − 2).
+/// r = 0 is the smoothed voxel model itself, each quad split into four triangles around its
+/// centre (1,026 vertices, coarse and faceted), r = 1 has 2,050 vertices, r = 2
+/// ([`CREATURE_DEFAULT_RESOLUTION`]) 8,194, r = 3 32,770, r = 4 131,074; the triangle count is
+/// 2 (#V − 2).
 ///
 /// The surface is closed, manifold, one component, genus 0, wound outwards, about 1.0 long
-/// (z ∈ [−0.5, 0.5] for the body, snout and tail reach ±0.8) and 1.5 tall with the ears. `symmetry[i]` is the mirror partner of vertex i:
-/// `position(symmetry[i]) == [-x, y, z]` exactly for `position(i) == [x, y, z]`, and the mirror
-/// of every triangle `[a, b, c]` is the triangle `[c', b', a']`. Deterministic. Cost: O(#V log #V).
+/// (z ∈ [−0.5, 0.5] for the body; snout and tail reach ±0.8) and 1.5 tall with the ears.
+/// `symmetry[i]` is the mirror partner of vertex i: `position(symmetry[i]) == [-x, y, z]`
+/// exactly for `position(i) == [x, y, z]` (vertices on the plane have x = +0.0, which equals
+/// its negation), and the mirror of every triangle `[a, b, c]` is the triangle `[c', b', a']`.
+/// Deterministic. Cost: O(#V log #V).
 pub fn creature(resolution: u32) -> SymmetricShape {
     let levels = resolution.min(4);
     let mut m = voxel_model();
@@ -226,10 +229,100 @@ fn split_around_centres(m: &QuadMesh) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Vec<u32>
     (positions, triangles, sym)
 }
 
+/// Test-only geometric checks shared with the pose tests.
+#[cfg(test)]
+pub(crate) mod checks {
+    use crate::mesh::TriMesh;
+
+    /// Number of pairs of vertex-disjoint triangles where an edge of one crosses the other
+    /// (a sweep over x-sorted bounding boxes). Cost: O(#F log #F + overlapping pairs).
+    pub(crate) fn self_intersections(m: &TriMesh) -> usize {
+        let tris: Vec<[[f64; 3]; 3]> = m
+            .triangles()
+            .iter()
+            .map(|t| t.map(|v| m.position(v)))
+            .collect();
+        let boxes: Vec<([f64; 3], [f64; 3])> = tris
+            .iter()
+            .map(|t| {
+                let lo = [0, 1, 2].map(|k| t[0][k].min(t[1][k]).min(t[2][k]));
+                let hi = [0, 1, 2].map(|k| t[0][k].max(t[1][k]).max(t[2][k]));
+                (lo, hi)
+            })
+            .collect();
+        let mut order: Vec<usize> = (0..tris.len()).collect();
+        order.sort_by(|&a, &b| boxes[a].0[0].total_cmp(&boxes[b].0[0]));
+        let mut count = 0;
+        for (n, &i) in order.iter().enumerate() {
+            for &j in &order[n + 1..] {
+                if boxes[j].0[0] > boxes[i].1[0] {
+                    break;
+                }
+                let overlap = (1..3)
+                    .all(|k| boxes[j].0[k] <= boxes[i].1[k] && boxes[i].0[k] <= boxes[j].1[k]);
+                let (ti, tj) = (m.triangles()[i], m.triangles()[j]);
+                if !overlap || ti.iter().any(|v| tj.contains(v)) {
+                    continue;
+                }
+                if edges_cross(&tris[i], &tris[j]) || edges_cross(&tris[j], &tris[i]) {
+                    count += 1;
+                }
+            }
+        }
+        count
+    }
+
+    fn edges_cross(a: &[[f64; 3]; 3], t: &[[f64; 3]; 3]) -> bool {
+        (0..3).any(|k| segment_hits(a[k], a[(k + 1) % 3], t))
+    }
+
+    fn segment_hits(p: [f64; 3], q: [f64; 3], t: &[[f64; 3]; 3]) -> bool {
+        let (sp, sq) = (orient(t[0], t[1], t[2], p), orient(t[0], t[1], t[2], q));
+        if sp * sq >= 0.0 {
+            return false;
+        }
+        let s = [
+            orient(p, q, t[0], t[1]),
+            orient(p, q, t[1], t[2]),
+            orient(p, q, t[2], t[0]),
+        ];
+        s.iter().all(|&x| x > 0.0) || s.iter().all(|&x| x < 0.0)
+    }
+
+    /// Signed volume of the tetrahedron (a, b, c, d), times 6.
+    fn orient(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> f64 {
+        let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let v = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+        let w = [d[0] - a[0], d[1] - a[1], d[2] - a[2]];
+        u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0])
+            + u[2] * (v[0] * w[1] - v[1] * w[0])
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::mesh::NONE;
+
+    #[test]
+    fn creature_does_not_intersect_itself() {
+        for r in [0, 1, 2] {
+            assert_eq!(
+                checks::self_intersections(&creature(r).mesh),
+                0,
+                "resolution {r}"
+            );
+        }
+        // The check does find a crossing: the creature plus a copy shifted into it.
+        let m = creature(0).mesh;
+        let n = m.n_vertices() as u32;
+        let mut p = m.positions().to_vec();
+        p.extend(m.positions().iter().map(|q| [q[0] + 0.05, q[1], q[2]]));
+        let mut t = m.triangles().to_vec();
+        t.extend(m.triangles().iter().map(|f| f.map(|v| v + n)));
+        let both = TriMesh::new(p, t).expect("valid union");
+        assert!(checks::self_intersections(&both) > 100);
+    }
 
     /// Asserts every edge has two faces and every vertex's link is one cycle.
     pub(crate) fn assert_closed_manifold(m: &TriMesh) {

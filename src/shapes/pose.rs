@@ -6,7 +6,7 @@
 use super::creature::{creature, SymmetricShape};
 
 /// The creature at `resolution` (see [`creature`]) deformed by `pose` (0 = rest, 1 = full pose,
-/// clamped to [−1.5, 1.5]; negative values bend the other way): the tail bends sideways by up to
+/// clamped to [−1, 1]; negative values bend the other way): the tail bends sideways by up to
 /// 0.8·pose rad, the head and neck turn by 0.6·pose rad about the vertical axis, and the front
 /// leg on the +x side swings forward by 0.7·pose rad about its hip. Each part rotates about its
 /// joint with a weight that ramps smoothly from 0 at the joint, so the surface stays smooth and
@@ -18,7 +18,7 @@ pub fn posed_creature(resolution: u32, pose: f64) -> SymmetricShape {
     if pose == 0.0 || pose.is_nan() {
         return shape;
     }
-    let pose = pose.clamp(-1.5, 1.5);
+    let pose = pose.clamp(-1.0, 1.0);
     let positions: Vec<[f64; 3]> = shape
         .mesh
         .positions()
@@ -104,10 +104,12 @@ mod tests {
     #[test]
     fn posed_creature_keeps_connectivity_and_breaks_mirror() {
         let rest = creature(1);
-        for pose in [0.5, 1.0, -1.0] {
+        for pose in [0.5, 1.0, -1.0, 3.0] {
             let s = posed_creature(1, pose);
             assert_eq!(s.mesh.triangles(), rest.mesh.triangles());
             assert_eq!(s.symmetry, rest.symmetry);
+            let crossings = crate::shapes::creature::checks::self_intersections(&s.mesh);
+            assert_eq!(crossings, 0, "pose {pose}");
             let err = mirror_error(&s);
             assert!(err > 0.05 * pose.abs(), "pose {pose}: mirror error {err}");
             let min_area = s

@@ -156,4 +156,43 @@ mod tests {
         let n = s.vertex_normals()[0];
         assert!(p[0] * n[0] + p[1] * n[1] + p[2] * n[2] > 0.0);
     }
+
+    #[test]
+    fn icosphere_is_exactly_mirror_symmetric_in_x() {
+        let s = icosphere(3, 1.5);
+        // Exact lookup of each vertex's mirror image by the bits of its coordinates.
+        let key = |p: [f64; 3]| [p[0] + 0.0, p[1], p[2]].map(f64::to_bits);
+        let mut sorted: Vec<([u64; 3], u32)> = (0..s.n_vertices() as u32)
+            .map(|v| (key(s.position(v)), v))
+            .collect();
+        sorted.sort_unstable();
+        let mirror: Vec<u32> = s
+            .positions()
+            .iter()
+            .map(|p| {
+                let k = key([-p[0], p[1], p[2]]);
+                let i = sorted.binary_search_by(|(q, _)| q.cmp(&k));
+                i.map(|i| sorted[i].1).unwrap_or(u32::MAX)
+            })
+            .collect();
+        assert!(
+            mirror.iter().all(|&m| m != u32::MAX),
+            "a vertex has no exact mirror"
+        );
+        for (i, &m) in mirror.iter().enumerate() {
+            assert_eq!(mirror[m as usize] as usize, i);
+            assert_eq!(m as usize == i, s.position(m)[0] == 0.0);
+        }
+        let mut faces: Vec<[u32; 3]> = s.triangles().iter().map(|&t| rotate_min(t)).collect();
+        faces.sort_unstable();
+        for &[a, b, c] in s.triangles() {
+            let m = |v: u32| mirror[v as usize];
+            assert!(faces.binary_search(&rotate_min([m(c), m(b), m(a)])).is_ok());
+        }
+    }
+
+    fn rotate_min(t: [u32; 3]) -> [u32; 3] {
+        let k = (0..3).min_by_key(|&k| t[k]).unwrap_or(0);
+        [t[k], t[(k + 1) % 3], t[(k + 2) % 3]]
+    }
 }
