@@ -39,7 +39,8 @@ pub(crate) fn subdivide(m: &QuadMesh) -> QuadMesh {
         .iter()
         .map(|q| scale(add4(q.map(|v| m.positions[v as usize])), 0.25))
         .collect();
-    // Faces on each side of each edge, to average the edge point.
+    // Per edge: sum of the two adjacent face points. Per vertex: sums of adjacent face points
+    // and edge midpoints, and the valence.
     let mut edge_face_sum = vec![[0.0; 3]; edges.len()];
     let mut face_sum = vec![[0.0; 3]; nv];
     let mut mid_sum = vec![[0.0; 3]; nv];

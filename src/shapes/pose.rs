@@ -34,8 +34,8 @@ pub fn posed_creature(resolution: u32, pose: f64) -> SymmetricShape {
     }
 }
 
-/// Tail (z < −0.5, behind the rump): rotation about the vertical axis through the tail root,
-/// by an angle growing from 0 at the rump to full 0.15 behind it.
+/// Tail (behind the rump at z = −0.5): rotation about the vertical axis through the tail root,
+/// by an angle growing from 0 at z = −0.5 to its full value at z = −0.65.
 fn bend_tail(p: [f64; 3], pose: f64) -> [f64; 3] {
     let w = smoothstep(-0.5, -0.65, p[2]);
     rotate_y(p, [0.0, 0.0, -0.5], 0.8 * pose * w)
@@ -48,8 +48,9 @@ fn turn_head(p: [f64; 3], pose: f64) -> [f64; 3] {
     rotate_y(p, [0.0, 0.0, 0.35], 0.6 * pose * w)
 }
 
-/// Front leg on the +x side (x > 0, z > 0.2, y below the belly): rotation about the lateral
-/// axis through the hip, ramping up from the belly to the knee.
+/// Front leg on the +x side (weight ramps over x ∈ [−0.03, 0.03], inside the gap between the
+/// legs, and z ∈ [0.1, 0.2], behind the front legs): rotation about the lateral axis through
+/// the hip, ramping up from the belly (y = 0.42) to the lower leg (y = 0.1).
 fn lift_leg(p: [f64; 3], pose: f64) -> [f64; 3] {
     let w =
         smoothstep(0.42, 0.1, p[1]) * smoothstep(-0.03, 0.03, p[0]) * smoothstep(0.1, 0.2, p[2]);
@@ -71,8 +72,8 @@ fn rotate_y(p: [f64; 3], c: [f64; 3], angle: f64) -> [f64; 3] {
     [p[0] + dx, p[1], p[2] + dz]
 }
 
-/// Rotates `p` by `angle` about the x axis through `c` (positive: +y towards +z... see
-/// [`rotate_y`] for the exactness at zero angle).
+/// Rotates `p` by `angle` about the x axis through `c` (a positive angle turns +y towards +z),
+/// as a displacement like [`rotate_y`].
 fn rotate_x(p: [f64; 3], c: [f64; 3], angle: f64) -> [f64; 3] {
     let (s, co) = angle.sin_cos();
     let (y, z) = (p[1] - c[1], p[2] - c[2]);
