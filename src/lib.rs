@@ -20,6 +20,7 @@ pub mod color;
 pub mod error;
 pub mod geodesic;
 pub mod mesh;
+pub mod render;
 pub mod shapes;
 pub mod segment;
 pub mod symmetry;
