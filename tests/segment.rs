@@ -124,7 +124,7 @@ fn naive_and_fast_agree_on_the_creature_and_its_pose() {
 
 #[test]
 fn naive_and_fast_agree_without_symmetry() {
-    let t = shapes::torus(2.0, 0.7, 40, 16);
+    let t = shapes::torus(2.0, 0.7, 40, 16).expect("valid torus");
     assert_modes_agree(&t, &identity(t.n_vertices()), 25, vec![], 11);
 }
 
@@ -215,24 +215,21 @@ fn zero_overlap_keeps_patches_and_growing_adds_vertices() {
         .expect("runs");
     assert!(half.grown.members.total() > half.patches.members.total());
     assert_exactly_symmetric(&half, &c.symmetry);
-    // σ = 0.5 grows each patch about halfway into its neighbours: most neighbour centres are
-    // reached (the boundary is about halfway between centres).
-    let (mut reached, mut pairs) = (0, 0);
-    for m in 0..half.patches.len() {
-        for &n in half.patches.neighbors.set(m) {
-            pairs += 1;
-            reached += half.grown.members.contains(m, half.patches.centres[n as usize]) as usize;
+    // Growing by σ·D(c_m, c_n) (eq 8) brings Q_m that much closer to c_n than P_m was, up to
+    // one edge of discretisation: gap(Q_m) ≈ max(0, gap(P_m) − σ·D(c_m, c_n)).
+    let longest = c.mesh.edges().iter().map(|&[a, b]| c.mesh.distance(a, b)).fold(0.0, f64::max);
+    let gd = SegmentOptions { overlap: 0.5, growing: GrowingDistance::Geodesic, ..base.clone() };
+    let gd = segment(&c.mesh, &c.symmetry, &gd, &quiet).expect("runs");
+    for m in 0..gd.patches.len() {
+        for &n in gd.patches.neighbors.set(m) {
+            let d = geodesic_distances(&c.mesh, &[gd.patches.centres[n as usize]]).expect("fmm");
+            let gap = |set: &[u32]| set.iter().map(|&v| d[v as usize]).fold(f64::INFINITY, f64::min);
+            let centres = d[gd.patches.centres[m] as usize];
+            let expected = (gap(gd.patches.members.set(m)) - 0.5 * centres).max(0.0);
+            let got = gap(gd.grown.members.set(m));
+            assert!((got - expected).abs() <= longest, "patch {m} towards {n}: gap {got}, expected {expected}");
         }
     }
-    assert!(reached * 4 >= pairs, "{reached} of {pairs} neighbour centres reached");
-    let gd = segment(
-        &c.mesh,
-        &c.symmetry,
-        &SegmentOptions { overlap: 0.5, growing: GrowingDistance::Geodesic, ..base },
-        &quiet,
-    )
-    .expect("runs");
-    assert!(gd.grown.members.total() > gd.patches.members.total());
 }
 
 #[test]

@@ -273,7 +273,7 @@ impl Ctx<'_> {
 
     /// Distances from the side of P_m facing P_n, inside that side and P_n, capped at `cap`,
     /// into `ws1` (or `ws2` when `second`).
-    fn from_patch(
+    fn fronts_from_patch(
         &self,
         m: u32,
         n: u32,
@@ -326,7 +326,7 @@ impl Ctx<'_> {
     ) -> Result<(Vec<(u32, u32)>, FrontStats), GeodesicError> {
         let mut marcher = Marcher::new(self.mesh, self.geom);
         let mut out = Vec::new();
-        self.from_patch(m, n, cap, false, buf, &mut marcher)?;
+        self.fronts_from_patch(m, n, cap, false, buf, &mut marcher)?;
         let target = self.patches.members.set(n as usize);
         if self.opts.distance == GrowingDistance::Geodesic {
             let a = buf.ws1.distances();
@@ -336,7 +336,7 @@ impl Ctx<'_> {
         let (pm, pn) = (self.patches.pair_of[m as usize], self.patches.pair_of[n as usize]);
         let mirrored = (pm, pn) != (m, n);
         if mirrored {
-            self.from_patch(pm, pn, cap, true, buf, &mut marcher)?;
+            self.fronts_from_patch(pm, pn, cap, true, buf, &mut marcher)?;
         }
         let a = buf.ws1.distances();
         let b = if mirrored { buf.ws2.distances() } else { a };

@@ -27,23 +27,26 @@ pub struct PairwiseStats {
 }
 
 /// D̃0 per vertex (#V) with its state: unknown, exact, or a lower bound.
-pub(crate) struct Pairwise {
+pub(crate) struct Pairwise<'a> {
+    positions: &'a [[f64; 3]],
     value: Vec<f64>,
     state: Vec<u8>,
     pub stats: PairwiseStats,
 }
 
-impl Pairwise {
+impl<'a> Pairwise<'a> {
     /// All pairs unknown; self-symmetric vertices get D̃0 = +inf exactly (eq 4).
-    pub fn new(partner: &[u32]) -> Pairwise {
+    /// `positions` (#V) give the Euclidean lower bound.
+    pub fn new(partner: &[u32], positions: &'a [[f64; 3]]) -> Pairwise<'a> {
         let n = partner.len();
         let mut p = Pairwise {
+            positions,
             value: vec![f64::NAN; n],
             state: vec![UNKNOWN; n],
             stats: PairwiseStats::default(),
         };
-        for i in 0..n {
-            if partner[i] as usize == i {
+        for (i, &j) in partner.iter().enumerate() {
+            if j as usize == i {
                 p.value[i] = f64::INFINITY;
                 p.state[i] = EXACT;
             }
@@ -76,7 +79,6 @@ impl Pairwise {
         i: u32,
         j: u32,
         dl: f64,
-        positions: &[[f64; 3]],
         marcher: &mut Marcher,
         base: &FmmOptions,
         ws: &mut Workspace,
@@ -85,7 +87,8 @@ impl Pairwise {
         if exact {
             return Ok(bound);
         }
-        let lower = std::f64::consts::SQRT_2 * euclid(positions[i as usize], positions[j as usize]);
+        let (pi, pj) = (self.positions[i as usize], self.positions[j as usize]);
+        let lower = std::f64::consts::SQRT_2 * euclid(pi, pj);
         if lower >= dl {
             self.set(i, j, lower, AT_LEAST);
             self.stats.skipped_by_bound += 1;
@@ -96,7 +99,7 @@ impl Pairwise {
             ..*base
         };
         let a = marcher.point_to_point(i, j, &capped, ws)?;
-        if !(a < dl) {
+        if a >= dl {
             let lower = if a.is_finite() { a } else { dl };
             self.abandon(i, j, lower, dl);
             return Ok(dl);

@@ -177,7 +177,6 @@ struct NewPair<'w> {
 /// Sampling state: D̃_l, labels, the confinement bounds, pairwise distances and buffers.
 struct Fps<'a> {
     partner: &'a [u32],
-    positions: &'a [[f64; 3]],
     components: &'a [u32],
     mode: FpsMode,
     base: FmmOptions<'static>,
@@ -189,7 +188,7 @@ struct Fps<'a> {
     shared: Vec<bool>,
     centres: Vec<u32>,
     pair_of: Vec<u32>,
-    pairwise: Pairwise,
+    pairwise: Pairwise<'a>,
     sampler: Marcher<'a>,
     pair_marcher: Marcher<'a>,
     ws1: Workspace,
@@ -208,7 +207,6 @@ impl<'a> Fps<'a> {
             .fold(0.0, f64::max);
         Fps {
             partner,
-            positions: mesh.positions(),
             components: mesh.components(),
             mode: o.mode,
             base: FmmOptions {
@@ -223,7 +221,7 @@ impl<'a> Fps<'a> {
             shared: vec![false; n],
             centres: Vec::new(),
             pair_of: Vec::new(),
-            pairwise: Pairwise::new(partner),
+            pairwise: Pairwise::new(partner, mesh.positions()),
             sampler: Marcher::new(mesh, geom),
             pair_marcher: Marcher::new(mesh, geom),
             ws1: Workspace::new(n),
@@ -298,7 +296,7 @@ impl<'a> Fps<'a> {
             }
         }
         self.heap = heap.into_vec();
-        if best.is_none_or(|b| b <= 0.0) {
+        if best.map_or(true, |b| b <= 0.0) {
             return Ok(None);
         }
         ties.sort_unstable();
@@ -338,7 +336,6 @@ impl<'a> Fps<'a> {
             i,
             j,
             dl,
-            self.positions,
             &mut self.pair_marcher,
             &base,
             &mut self.ws_pair,
