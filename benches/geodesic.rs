@@ -3,7 +3,7 @@
 //! potpourri3d when a Python with it is available. Prints a Markdown table.
 //!
 //! Run with `cargo bench --bench geodesic`. Python is looked up as `$MESHPATCH_PYTHON`, then
-//! `/tmp/peers/bin/python`, then `python3`.
+//! `/tmp/peers/bin/python`, then `python3`; `MESHPATCH_BENCH_NO_PYTHON=1` skips it.
 
 use meshpatch::geodesic::{fast_marching, FmmGeometry, FmmOptions, Source, Workspace};
 use meshpatch::shapes::icosphere;
@@ -59,8 +59,9 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// Median wall time in ms of single-source (vertex 0) fast marching, and the distances.
-fn time_ours(mesh: &TriMesh) -> (f64, Vec<f64>) {
+/// Median and minimum wall time in ms of single-source (vertex 0) fast marching, and the
+/// distances.
+fn time_ours(mesh: &TriMesh) -> (f64, f64, Vec<f64>) {
     let geom = FmmGeometry::new(mesh);
     let mut ws = Workspace::new(mesh.n_vertices());
     let src = [Source::at(0)];
@@ -68,14 +69,15 @@ fn time_ours(mesh: &TriMesh) -> (f64, Vec<f64>) {
     for _ in 0..5 {
         let _ = fast_marching(mesh, &geom, &src, &opts, &mut ws);
     }
-    let times = (0..RUNS)
+    let times: Vec<f64> = (0..RUNS)
         .map(|_| {
             let t = Instant::now();
             let _ = fast_marching(mesh, &geom, &src, &opts, &mut ws);
             t.elapsed().as_secs_f64() * 1e3
         })
         .collect();
-    (median(times), ws.distances().to_vec())
+    let min = times.iter().cloned().fold(f64::INFINITY, f64::min);
+    (median(times), min, ws.distances().to_vec())
 }
 
 const PY_SCRIPT: &str = r#"
@@ -91,7 +93,7 @@ for _ in range(int(sys.argv[2])):
     t = time.perf_counter()
     d = solver.compute_distance([[(0, [])]])
     ts.append((time.perf_counter() - t) * 1e3)
-print(float(np.median(ts)))
+print(float(np.median(ts)), float(np.min(ts)))
 "#;
 
 fn python() -> Option<String> {
@@ -109,9 +111,11 @@ fn python() -> Option<String> {
     })
 }
 
-/// Median ms of geometry-central's fast marching from vertex 0 on the OFF file `path`.
-fn time_gc(py: &str, path: &Path) -> Option<f64> {
+/// Median and minimum ms of geometry-central's fast marching from vertex 0 on the OFF file
+/// `path`.
+fn time_gc(py: &str, path: &Path) -> Option<(f64, f64)> {
     let out = Command::new(py)
+        .env("OPENBLAS_NUM_THREADS", "1")
         .args(["-c", PY_SCRIPT])
         .arg(path)
         .arg(RUNS.to_string())
@@ -124,7 +128,9 @@ fn time_gc(py: &str, path: &Path) -> Option<f64> {
         );
         return None;
     }
-    String::from_utf8_lossy(&out.stdout).trim().parse().ok()
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut it = text.split_whitespace().map(|s| s.parse::<f64>().ok());
+    Some((it.next()??, it.next()??))
 }
 
 fn mean_relative_error(d: &[f64], reference: &Path) -> Option<f64> {
@@ -149,7 +155,12 @@ fn mean_relative_error(d: &[f64], reference: &Path) -> Option<f64> {
 fn main() {
     let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data");
     let tmp = tempfile::tempdir().ok();
-    let py = python();
+    // MESHPATCH_BENCH_NO_PYTHON=1 times only meshpatch (for profiling).
+    let py = if std::env::var_os("MESHPATCH_BENCH_NO_PYTHON").is_some() {
+        None
+    } else {
+        python()
+    };
     if py.is_none() {
         eprintln!("no Python with potpourri3d: geometry-central column left empty");
     }
@@ -171,21 +182,23 @@ fn main() {
             cases.push(("icosphere(6, 1.0)".into(), sphere, path, None));
         }
     }
-    println!("| mesh | #V | ours median ms | geometry-central median ms | ratio | ours mean rel. error |");
-    println!("|---|---|---|---|---|---|");
+    println!("| mesh | #V | ours median ms | geometry-central median ms | ratio | ours mean rel. error | ours min ms | geometry-central min ms |");
+    println!("|---|---|---|---|---|---|---|---|");
     for (name, mesh, path, reference) in &cases {
-        let (ours, d) = time_ours(mesh);
-        let gc = py.as_deref().and_then(|py| time_gc(py, path));
+        let (ours, ours_min, d) = time_ours(mesh);
+        let gc_both = py.as_deref().and_then(|py| time_gc(py, path));
+        let (gc, gc_min) = (gc_both.map(|g| g.0), gc_both.map(|g| g.1));
         let err = reference
             .as_deref()
             .and_then(|r| mean_relative_error(&d, r));
         let fmt = |x: Option<f64>, s: &str| x.map_or("–".to_string(), |x| format!("{x:.2}{s}"));
         println!(
-            "| {name} | {} | {ours:.2} | {} | {} | {} |",
+            "| {name} | {} | {ours:.2} | {} | {} | {} | {ours_min:.2} | {} |",
             mesh.n_vertices(),
             fmt(gc, ""),
             fmt(gc.map(|g| g / ours), "×"),
             fmt(err.map(|e| 100.0 * e), "%"),
+            fmt(gc_min, ""),
         );
     }
 }

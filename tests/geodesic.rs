@@ -175,7 +175,11 @@ fn flat_grid_gives_euclidean_distances() {
     let planar = run(&mesh, &[Source::at(src)], &with_rule(UpdateRule::Planar));
     let (max_p, mean_p) = abs_errors(planar.distances(), &exact);
     eprintln!("grid: circular max {max_c:.2e} mean {mean_c:.2e}; planar max {max_p:.2e} mean {mean_p:.2e}");
-    assert!(max_c < 1e-12, "circular max error {max_c}");
+    // Exact up to the single-precision storage of the corner frames (relative 6e-8).
+    assert!(
+        max_c < 1e-7 && mean_c < 2e-8,
+        "circular error {max_c} {mean_c}"
+    );
     assert!(mean_p > 1e-3 && max_p < 0.05, "planar {max_p} {mean_p}");
 }
 
@@ -419,7 +423,7 @@ fn disconnected_component_stays_unreached() {
         assert_eq!(ws.labels()[v] == NONE, !reached);
     }
     // Opposite corner of the first grid: distance √2.
-    assert!((ws.distances()[35] - 2f64.sqrt()).abs() < 1e-12);
+    assert!((ws.distances()[35] - 2f64.sqrt()).abs() < 1e-7);
 }
 
 #[test]

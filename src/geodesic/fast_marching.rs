@@ -13,10 +13,10 @@
 //! with the same label (the triangle update of [`super::update`], with obtuse corners split by
 //! the virtual vertices of [`super::unfold`]) and along every incident edge.
 
-use super::geometry::{FaceGeom, FmmGeometry};
+use super::geometry::{FmmGeometry, Frame32, Wedge};
 use super::heap::MinHeap;
 use super::update::{update, UpdateRule};
-use super::workspace::{Workspace, FROZEN, OPEN};
+use super::workspace::{Node, Workspace, FROZEN, OPEN};
 use super::GeodesicError;
 use crate::mesh::{TriMesh, NONE};
 
@@ -102,7 +102,6 @@ pub fn fast_marching(
     check_arguments(mesh, geom, sources, opts)?;
     ws.prepare(mesh.n_vertices());
     let mut march = March {
-        mesh,
         geom,
         opts,
         ws,
@@ -172,7 +171,6 @@ fn check_arguments(
 
 /// One run: borrowed inputs and the workspace being filled.
 struct March<'m, 'o, 'w> {
-    mesh: &'m TriMesh,
     geom: &'m FmmGeometry,
     opts: &'o FmmOptions<'o>,
     ws: &'w mut Workspace,
@@ -196,8 +194,9 @@ impl March<'_, '_, '_> {
         };
         let mut count = 0;
         for &t in targets {
-            if !self.ws.is_target[t as usize] {
-                self.ws.is_target[t as usize] = true;
+            let node = &mut self.ws.nodes[t as usize];
+            if !node.target {
+                node.target = true;
                 count += 1;
             }
         }
@@ -211,86 +210,93 @@ impl March<'_, '_, '_> {
         }
         while let Some((d, v)) = self.ws.heap.pop() {
             let vi = v as usize;
-            if self.ws.state[vi] == FROZEN || d != self.ws.dist[vi] {
+            let node = &mut self.ws.nodes[vi];
+            if node.state == FROZEN || d != node.dist {
                 continue; // stale entry
             }
-            self.ws.state[vi] = FROZEN;
+            node.state = FROZEN;
+            let (label, target) = (node.label, node.target);
+            self.ws.dist[vi] = d;
+            self.ws.label[vi] = label;
             self.ws.frozen.push(v);
-            if self.ws.is_target[vi] {
+            if target {
                 remaining -= 1;
                 if remaining == 0 {
                     return;
                 }
             }
-            self.expand(v);
+            self.expand(v, d, label);
         }
     }
 
-    /// Updates the unfrozen neighbours of the newly frozen `v` through its incident faces.
+    /// Updates the unfrozen neighbours of `v`, just frozen at distance `tv` with `label`,
+    /// through its incident faces.
     #[inline]
-    fn expand(&mut self, v: u32) {
+    fn expand(&mut self, v: u32, tv: f64, label: u32) {
         let geom = self.geom;
-        for &f in self.mesh.vertex_faces(v) {
-            let face = &geom.faces[f as usize];
-            if !self.face_in_mask(face) {
+        for w in geom.wedges(v) {
+            if !self.wedge_in_mask(v, w) {
                 continue;
             }
-            // Invariant: `v` is a vertex of each of its incident faces.
-            let i = if face.tri[0] == v {
-                0
-            } else if face.tri[1] == v {
-                1
-            } else {
-                2
-            };
-            self.relax(face, (i + 1) % 3, i);
-            self.relax(face, (i + 2) % 3, i);
-        }
-    }
-
-    /// Updates corner `j` of `face` after its corner `i` froze.
-    #[inline]
-    fn relax(&mut self, face: &FaceGeom, j: usize, i: usize) {
-        let c = face.tri[j];
-        let ws = &*self.ws;
-        if ws.state[c as usize] == FROZEN {
-            return;
-        }
-        let v = face.tri[i];
-        let (tv, label) = (ws.dist[v as usize], ws.label[v as usize]);
-        let o = 3 - i - j;
-        // Edge v–C is local edge o.
-        let mut best = tv + face.frame[o].c;
-        let other = face.tri[o];
-        if self.frozen_with(other, label) {
-            let (a, b) = (face.tri[(j + 1) % 3], face.tri[(j + 2) % 3]);
-            let (ta, tb) = (ws.dist[a as usize], ws.dist[b as usize]);
-            let t = update(self.opts.rule, &face.frame[j], ta, tb);
-            best = best.min(t.max(ta.max(tb)));
-            if face.virt[j] != NONE {
-                best = best.min(self.virtual_update(face, j, ta, tb, label));
+            let (nj, nk) = (self.ws.nodes[w.j as usize], self.ws.nodes[w.k as usize]);
+            if nj.state != FROZEN {
+                // j over the edge k → v: edge v–j is fk.c.
+                let best = self.relax(&w.fj, w.virt[0], tv + w.fk.c(), &nk, true, tv, label);
+                self.offer(w.j, best, label);
+            }
+            if nk.state != FROZEN {
+                // k over the edge v → j: edge v–k is fj.c.
+                let best = self.relax(&w.fk, w.virt[1], tv + w.fj.c(), &nj, false, tv, label);
+                self.offer(w.k, best, label);
             }
         }
-        self.offer(c, best, label);
     }
 
-    /// Updates of the obtuse corner `j` of `face` from (A, D) and (D, B), D its virtual vertex,
-    /// when D is frozen with `label`; `+inf` otherwise.
+    /// Best tentative value of a corner C with frame `frame` (and virtual corner `virt`) after
+    /// the corner at distance `tv` with `label` froze: `edge` (the edge update), improved by the
+    /// triangle update when the third corner `other` is frozen with the same label.
+    /// `other_is_a`: whether `other` is A of the frame (else it is B).
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn relax(
+        &self,
+        frame: &Frame32,
+        virt: u32,
+        edge: f64,
+        other: &Node,
+        other_is_a: bool,
+        tv: f64,
+        label: u32,
+    ) -> f64 {
+        if other.state != FROZEN || other.label != label {
+            return edge;
+        }
+        let (ta, tb) = if other_is_a {
+            (other.dist, tv)
+        } else {
+            (tv, other.dist)
+        };
+        let t = update(self.opts.rule, &frame.get(), ta, tb).max(ta.max(tb));
+        let mut best = edge.min(t);
+        if virt != NONE {
+            best = best.min(self.virtual_update(virt, ta, tb, label));
+        }
+        best
+    }
+
+    /// Updates of the obtuse corner with virtual-corner index `virt` from (A, D) and (D, B),
+    /// D its virtual vertex, when D is frozen with `label`; `+inf` otherwise.
     #[inline(never)]
-    fn virtual_update(&self, face: &FaceGeom, j: usize, ta: f64, tb: f64, label: u32) -> f64 {
-        let vc = &self.geom.virtuals[face.virt[j] as usize];
-        if !self.frozen_with(vc.d, label) || !self.strip_in_mask(vc.strip) {
+    fn virtual_update(&self, virt: u32, ta: f64, tb: f64, label: u32) -> f64 {
+        let vc = &self.geom.virtuals[virt as usize];
+        let d = self.ws.nodes[vc.d as usize];
+        if d.state != FROZEN || d.label != label || !self.strip_in_mask(vc.strip) {
             return f64::INFINITY;
         }
-        let td = self.ws.dist[vc.d as usize];
+        let td = d.dist;
         let t1 = update(self.opts.rule, &vc.ad, ta, td).max(ta.max(td));
         let t2 = update(self.opts.rule, &vc.db, td, tb).max(td.max(tb));
         t1.min(t2)
-    }
-
-    #[inline]
-    fn frozen_with(&self, v: u32, label: u32) -> bool {
-        self.ws.state[v as usize] == FROZEN && self.ws.label[v as usize] == label
     }
 
     #[inline]
@@ -312,10 +318,10 @@ impl March<'_, '_, '_> {
     }
 
     #[inline]
-    fn face_in_mask(&self, face: &FaceGeom) -> bool {
+    fn wedge_in_mask(&self, v: u32, w: &Wedge) -> bool {
         match self.opts.mask {
             None => true,
-            Some(m) => face.tri.iter().all(|&u| m[u as usize]),
+            Some(m) => m[v as usize] && m[w.j as usize] && m[w.k as usize],
         }
     }
 
@@ -325,7 +331,8 @@ impl March<'_, '_, '_> {
     fn offer(&mut self, v: u32, d: f64, label: u32) {
         let vi = v as usize;
         let ws = &mut *self.ws;
-        if d >= ws.dist[vi] || d > self.opts.max_distance {
+        let node = &mut ws.nodes[vi];
+        if d >= node.dist || d > self.opts.max_distance {
             return;
         }
         if let Some(bound) = self.opts.upper_bound {
@@ -333,28 +340,20 @@ impl March<'_, '_, '_> {
                 return;
             }
         }
-        if ws.state[vi] != OPEN {
-            ws.state[vi] = OPEN;
+        if node.state != OPEN {
+            node.state = OPEN;
             ws.touched.push(v);
             self.visited += 1;
         }
-        ws.dist[vi] = d;
-        ws.label[vi] = label;
+        node.dist = d;
+        node.label = label;
         push(&mut ws.heap, d, v);
     }
 
-    /// Clears the target flags and the values of vertices left tentative.
+    /// Clears the target flags (outputs of unfrozen vertices were never written).
     fn finish(&mut self) {
         for &t in self.opts.targets.unwrap_or(&[]) {
-            self.ws.is_target[t as usize] = false;
-        }
-        let ws = &mut *self.ws;
-        for &v in &ws.touched {
-            let vi = v as usize;
-            if ws.state[vi] != FROZEN {
-                ws.dist[vi] = f64::INFINITY;
-                ws.label[vi] = NONE;
-            }
+            self.ws.nodes[t as usize].target = false;
         }
     }
 }

@@ -2,26 +2,66 @@
 //! corner and, for obtuse corners, the unfolded virtual vertex (see [`super::unfold`]).
 //!
 //! Computed once per mesh by [`FmmGeometry::new`] and shared by every call of
-//! [`super::fast_marching`]; stored flat, one record per face plus a side table for the
-//! obtuse corners that found a virtual vertex.
+//! [`super::fast_marching`]. The hot loop freezes a vertex and visits its incident faces, so the
+//! data is stored vertex-major: a CSR row per vertex with one 40-byte [`Wedge`] (a face seen
+//! from that vertex) per incident face, read sequentially. Obtuse corners that found a virtual
+//! vertex have an entry in a side table.
 
 use super::unfold::unfold_obtuse;
 use super::update::Frame;
 use crate::mesh::{TriMesh, NONE};
 
-/// One face's data for the hot loop: its vertices and the update frame of each corner.
+/// An update [`Frame`] stored in single precision (relative rounding 6e-8, far below the
+/// discretisation error) to halve the memory the front streams through.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct FaceGeom {
-    /// The face's vertices (as in the mesh).
-    pub tri: [u32; 3],
-    /// `frame[k]`: corner k as C over the edge from A = corner k+1 to B = corner k+2;
-    /// `frame[k].c` is the length of local edge k.
-    pub frame: [Frame; 3],
-    /// `virt[k]`: index into the virtual-corner table, or [`NONE`].
-    pub virt: [u32; 3],
+pub(crate) struct Frame32 {
+    c: f32,
+    x: f32,
+    y: f32,
 }
 
-/// An obtuse corner C split by the virtual vertex D: C is updated from (A, D) and (D, B).
+impl Frame32 {
+    fn new(f: &Frame) -> Frame32 {
+        Frame32 {
+            c: f.c as f32,
+            x: f.x as f32,
+            y: f.y as f32,
+        }
+    }
+    /// |AB| in double precision.
+    #[inline]
+    pub fn c(&self) -> f64 {
+        f64::from(self.c)
+    }
+    /// The frame in double precision.
+    #[inline]
+    pub fn get(&self) -> Frame {
+        Frame {
+            c: f64::from(self.c),
+            x: f64::from(self.x),
+            y: f64::from(self.y),
+        }
+    }
+}
+
+/// Face f seen from one of its vertices v: the other two corners j (next after v in the face's
+/// order) and k (previous), with the update frames of j and k (40 bytes).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Wedge {
+    /// Next corner after v.
+    pub j: u32,
+    /// Corner before v.
+    pub k: u32,
+    /// Virtual-corner index (into [`FmmGeometry::virtuals`]) of j and of k, or [`NONE`].
+    pub virt: [u32; 2],
+    /// j as C over the edge A = k → B = v; `fj.c` = |kv|.
+    pub fj: Frame32,
+    /// k as C over the edge A = v → B = j; `fk.c` = |vj|.
+    pub fk: Frame32,
+}
+
+/// An obtuse corner C split by the virtual vertex D: C is updated from (A, D) and (D, B), where
+/// A → B is the edge of C's frame.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct VirtualCorner {
     /// The vertex D.
@@ -34,34 +74,67 @@ pub(crate) struct VirtualCorner {
     pub strip: [u32; 2],
 }
 
-/// Precomputed per-mesh data of fast marching: per-corner update frames and the unfolded
-/// virtual vertices of obtuse corners. Build once with [`FmmGeometry::new`].
+/// Precomputed per-mesh data of fast marching: per-corner update frames in vertex-major order
+/// and the unfolded virtual vertices of obtuse corners. Build once with [`FmmGeometry::new`].
 #[derive(Debug, Clone)]
 pub struct FmmGeometry {
-    n_vertices: usize,
-    pub(crate) faces: Vec<FaceGeom>,
+    n_faces: usize,
+    /// CSR offsets into `wedges`, #V + 1.
+    pub(crate) offsets: Vec<u32>,
+    /// One wedge per (vertex, incident face), 3·#F.
+    pub(crate) wedges: Vec<Wedge>,
     pub(crate) virtuals: Vec<VirtualCorner>,
     /// Concatenated unfolded-strip vertices of the virtual corners.
     pub(crate) strips: Vec<u32>,
 }
 
+/// Relative margin above a right angle for a corner to count as obtuse (keeps exact right
+/// angles, e.g. of grids, from being unfolded because of rounding).
+const OBTUSE_MARGIN: f64 = 1e-9;
+
 impl FmmGeometry {
     /// Precomputes the fast-marching data of `mesh`: for each of the 3·#F corners its update
     /// frame (edge lengths in mesh units) and, for each obtuse corner, the virtual vertex found
     /// by unfolding at most [`super::unfold::MAX_UNFOLD_STEPS`] faces across the opposite edge.
-    /// Cost O(#F) time and memory (about 130 bytes per face).
+    /// Cost O(#F) time; memory 120 bytes per face plus the side table.
     pub fn new(mesh: &TriMesh) -> FmmGeometry {
         let mut virtuals = Vec::new();
         let mut strips = Vec::new();
-        let faces = mesh
-            .triangles()
-            .iter()
-            .enumerate()
-            .map(|(f, &tri)| face_geom(mesh, f, tri, &mut virtuals, &mut strips))
-            .collect();
+        let mut frames = Vec::with_capacity(mesh.n_faces());
+        let mut virt = Vec::with_capacity(mesh.n_faces());
+        for (f, &tri) in mesh.triangles().iter().enumerate() {
+            let fr = face_frames(mesh, tri);
+            virt.push(obtuse_corners(mesh, f, &fr, &mut virtuals, &mut strips));
+            frames.push(fr);
+        }
+        let n = mesh.n_vertices();
+        let mut offsets = Vec::with_capacity(n + 1);
+        let mut wedges = Vec::with_capacity(3 * mesh.n_faces());
+        offsets.push(0);
+        for v in 0..n as u32 {
+            for &f in mesh.vertex_faces(v) {
+                let (t, fr, vi) = (
+                    mesh.triangles()[f as usize],
+                    &frames[f as usize],
+                    &virt[f as usize],
+                );
+                // Invariant: v is a vertex of each of its incident faces.
+                let i = t.iter().position(|&u| u == v).unwrap_or(0);
+                let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+                wedges.push(Wedge {
+                    j: t[j],
+                    k: t[k],
+                    virt: [vi[j], vi[k]],
+                    fj: Frame32::new(&fr[j]),
+                    fk: Frame32::new(&fr[k]),
+                });
+            }
+            offsets.push(wedges.len() as u32);
+        }
         FmmGeometry {
-            n_vertices: mesh.n_vertices(),
-            faces,
+            n_faces: mesh.n_faces(),
+            offsets,
+            wedges,
             virtuals,
             strips,
         }
@@ -69,37 +142,45 @@ impl FmmGeometry {
 
     /// Number of vertices of the mesh this was built for.
     pub fn n_vertices(&self) -> usize {
-        self.n_vertices
+        self.offsets.len() - 1
     }
     /// Number of faces of the mesh this was built for.
     pub fn n_faces(&self) -> usize {
-        self.faces.len()
+        self.n_faces
     }
     /// Number of obtuse corners that found a virtual vertex.
     pub fn n_unfolded(&self) -> usize {
         self.virtuals.len()
     }
+
+    /// The wedges of vertex `v` (one per incident face).
+    #[inline]
+    pub(crate) fn wedges(&self, v: u32) -> &[Wedge] {
+        let v = v as usize;
+        &self.wedges[self.offsets[v] as usize..self.offsets[v + 1] as usize]
+    }
 }
 
-/// Relative margin above a right angle for a corner to count as obtuse (keeps exact right
-/// angles, e.g. of grids, from being unfolded because of rounding).
-const OBTUSE_MARGIN: f64 = 1e-9;
-
-fn face_geom(
-    mesh: &TriMesh,
-    f: usize,
-    tri: [u32; 3],
-    virtuals: &mut Vec<VirtualCorner>,
-    strips: &mut Vec<u32>,
-) -> FaceGeom {
+/// `frame[k]`: corner k as C over the edge from A = corner k+1 to B = corner k+2.
+fn face_frames(mesh: &TriMesh, tri: [u32; 3]) -> [Frame; 3] {
     // len[k]: edge opposite corner k.
     let len = [0, 1, 2].map(|k| mesh.distance(tri[(k + 1) % 3], tri[(k + 2) % 3]));
-    let frame = [0, 1, 2].map(|k| Frame::from_lengths(len[k], len[(k + 2) % 3], len[(k + 1) % 3]));
+    [0, 1, 2].map(|k| Frame::from_lengths(len[k], len[(k + 2) % 3], len[(k + 1) % 3]))
+}
+
+/// Unfolds the obtuse corners of face `f`; returns their virtual-corner indices or [`NONE`].
+fn obtuse_corners(
+    mesh: &TriMesh,
+    f: usize,
+    frame: &[Frame; 3],
+    virtuals: &mut Vec<VirtualCorner>,
+    strips: &mut Vec<u32>,
+) -> [u32; 3] {
     let mut virt = [NONE; 3];
     for k in 0..3 {
         let fr = frame[k];
-        // Obtuse at C: |AB|² > |AC|² + |BC|².
-        let (ac, bc) = (len[(k + 2) % 3], len[(k + 1) % 3]);
+        // Obtuse at C: |AB|² > |AC|² + |BC|², with |AC| = len[k+2] and |BC| = len[k+1].
+        let (ac, bc) = (frame[(k + 2) % 3].c, frame[(k + 1) % 3].c);
         if fr.y <= 0.0 || fr.c * fr.c <= (ac * ac + bc * bc) * (1.0 + OBTUSE_MARGIN) {
             continue;
         }
@@ -118,5 +199,5 @@ fn face_geom(
             None => strips.truncate(start),
         }
     }
-    FaceGeom { tri, frame, virt }
+    virt
 }

@@ -1,12 +1,13 @@
-//! The priority queue of fast marching (paper §2.2): a binary min-heap of (distance, vertex)
-//! with lazy deletion.
+//! The priority queue of fast marching (paper §2.2): a 4-ary min-heap of (distance, vertex)
+//! with lazy deletion (measured faster than a binary heap: half the depth, and the four children
+//! of a node share a cache line).
 //!
 //! A vertex whose tentative distance decreases is pushed again; the stale entry is skipped when
 //! popped (the caller compares the key with the vertex's current distance). Distances are
 //! non-negative `f64`, whose IEEE bit patterns order like the values, so keys are `u64` and
 //! comparisons are integer comparisons.
 
-/// Binary min-heap of `(key, vertex)` pairs; keys are `f64::to_bits` of non-negative distances.
+/// 4-ary min-heap of `(key, vertex)` pairs; keys are `f64::to_bits` of non-negative distances.
 #[derive(Debug, Clone, Default)]
 pub struct MinHeap {
     items: Vec<(u64, u32)>,
@@ -35,7 +36,7 @@ impl MinHeap {
         let mut i = self.items.len();
         self.items.push(item);
         while i > 0 {
-            let parent = (i - 1) / 2;
+            let parent = (i - 1) / ARITY;
             if self.items[parent].0 <= item.0 {
                 break;
             }
@@ -64,14 +65,21 @@ impl MinHeap {
     fn sift_down(&mut self, item: (u64, u32), n: usize) {
         let mut i = 0;
         loop {
-            let mut child = 2 * i + 1;
-            if child >= n {
+            let first = ARITY * i + 1;
+            if first >= n {
                 break;
             }
-            if child + 1 < n && self.items[child + 1].0 < self.items[child].0 {
-                child += 1;
+            let last = (first + ARITY).min(n);
+            let mut child = first;
+            let mut key = self.items[first].0;
+            for c in first + 1..last {
+                let k = self.items[c].0;
+                if k < key {
+                    key = k;
+                    child = c;
+                }
             }
-            if self.items[child].0 >= item.0 {
+            if key >= item.0 {
                 break;
             }
             self.items[i] = self.items[child];
@@ -80,6 +88,9 @@ impl MinHeap {
         self.items[i] = item;
     }
 }
+
+/// Children per node.
+const ARITY: usize = 4;
 
 #[cfg(test)]
 mod tests {
@@ -100,5 +111,31 @@ mod tests {
         sorted.sort_by(f64::total_cmp);
         assert_eq!(out, sorted);
         assert!(h.is_empty());
+    }
+
+    #[test]
+    fn interleaved_pushes_and_pops_stay_ordered() {
+        // Deterministic pseudo-random values (64-bit LCG), popping every third push.
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut h, mut kept) = (MinHeap::default(), Vec::new());
+        for i in 0..3000u32 {
+            let d = next();
+            h.push(d, i);
+            kept.push(d);
+            if i % 3 == 2 {
+                let (d, _) = h.pop().expect("non-empty");
+                let min = kept.iter().cloned().fold(f64::INFINITY, f64::min);
+                assert_eq!(d, min);
+                let at = kept.iter().position(|&x| x == d).expect("present");
+                kept.swap_remove(at);
+            }
+        }
+        assert_eq!(h.len(), kept.len());
     }
 }

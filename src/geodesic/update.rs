@@ -23,13 +23,12 @@ pub enum UpdateRule {
 }
 
 /// Local frame of a triangle update: the edge AB of length `c` along the x axis and the
-/// updated vertex C at (`x`, `y`), `y > 0`. `inv_2c` is `1 / (2c)`. Lengths in mesh units.
+/// updated vertex C at (`x`, `y`), `y ≥ 0`; `c = 0` marks a degenerate edge, whose updates
+/// always fail. Lengths in mesh units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Frame {
     /// |AB|.
     pub c: f64,
-    /// 1 / (2 |AB|), or 0 for a degenerate edge.
-    pub inv_2c: f64,
     /// x coordinate of C.
     pub x: f64,
     /// y coordinate of C (≥ 0).
@@ -48,12 +47,7 @@ impl Frame {
         }
         let x = (p[0] * e[0] + p[1] * e[1]) / len;
         let y = ((e[0] * p[1] - e[1] * p[0]) / len).abs();
-        Frame {
-            c: len,
-            inv_2c: 0.5 / len,
-            x,
-            y,
-        }
+        Frame { c: len, x, y }
     }
 
     /// The frame of a triangle given by its side lengths: `ab` = |AB|, `ac` = |AC|, `bc` = |BC|.
@@ -64,19 +58,13 @@ impl Frame {
         }
         let x = (ac * ac + ab * ab - bc * bc) / (2.0 * ab);
         let y = (ac * ac - x * x).max(0.0).sqrt();
-        Frame {
-            c: ab,
-            inv_2c: 0.5 / ab,
-            x,
-            y,
-        }
+        Frame { c: ab, x, y }
     }
 
     /// A frame whose updates always fail (zero-length edge): only edge updates apply.
     fn degenerate() -> Frame {
         Frame {
             c: 0.0,
-            inv_2c: 0.0,
             x: 0.0,
             y: 0.0,
         }
@@ -91,10 +79,10 @@ const SLACK: f64 = 1e-9;
 /// Cost: one square root for S, one for the distance.
 #[inline]
 pub fn circular(f: &Frame, ta: f64, tb: f64) -> f64 {
-    if f.inv_2c == 0.0 || f.y <= 0.0 {
+    if f.c <= 0.0 || f.y <= 0.0 {
         return f64::INFINITY;
     }
-    let xs = (ta * ta - tb * tb) * f.inv_2c + 0.5 * f.c;
+    let xs = 0.5 * ((ta * ta - tb * tb) / f.c + f.c);
     let h2 = ta * ta - xs * xs;
     if h2 < -SLACK * ta * ta {
         return f64::INFINITY;
@@ -115,10 +103,10 @@ pub fn circular(f: &Frame, ta: f64, tb: f64) -> f64 {
 /// or `+inf` when |T(B) − T(A)| > |AB| or the characteristic through C misses AB. Cost O(1).
 #[inline]
 pub fn planar(f: &Frame, ta: f64, tb: f64) -> f64 {
-    if f.inv_2c == 0.0 || f.y <= 0.0 {
+    if f.c <= 0.0 || f.y <= 0.0 {
         return f64::INFINITY;
     }
-    let gx = (tb - ta) * 2.0 * f.inv_2c;
+    let gx = (tb - ta) / f.c;
     if gx.abs() >= 1.0 {
         return f64::INFINITY;
     }

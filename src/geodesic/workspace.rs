@@ -15,14 +15,37 @@ pub(crate) const OPEN: u8 = 1;
 /// Vertex state: final value.
 pub(crate) const FROZEN: u8 = 2;
 
+/// Working state of one vertex during a run, packed so that one cache line access gives all of
+/// it: tentative (or final) distance, label, state and target flag.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Node {
+    pub dist: f64,
+    pub label: u32,
+    pub state: u8,
+    pub target: bool,
+}
+
+impl Default for Node {
+    fn default() -> Self {
+        Node {
+            dist: f64::INFINITY,
+            label: NONE,
+            state: FAR,
+            target: false,
+        }
+    }
+}
+
 /// Buffers of [`super::fast_marching`], reusable across calls and meshes.
 #[derive(Debug, Clone, Default)]
 pub struct Workspace {
     n: usize,
+    /// Working state, #V (or more).
+    pub(crate) nodes: Vec<Node>,
+    /// Output distances, written when a vertex freezes.
     pub(crate) dist: Vec<f64>,
+    /// Output labels, written when a vertex freezes.
     pub(crate) label: Vec<u32>,
-    pub(crate) state: Vec<u8>,
-    pub(crate) is_target: Vec<bool>,
     pub(crate) heap: MinHeap,
     pub(crate) touched: Vec<u32>,
     pub(crate) frozen: Vec<u32>,
@@ -30,7 +53,7 @@ pub struct Workspace {
 
 impl Workspace {
     /// A workspace for meshes of up to `n_vertices` vertices (it grows on demand for larger
-    /// ones). Cost O(#V) time and about 14 bytes per vertex.
+    /// ones). Cost O(#V) time and about 30 bytes per vertex.
     pub fn new(n_vertices: usize) -> Workspace {
         let mut ws = Workspace::default();
         ws.prepare(n_vertices);
@@ -58,19 +81,19 @@ impl Workspace {
     /// Cost O(previously touched) plus O(growth).
     pub(crate) fn prepare(&mut self, n: usize) {
         for &v in &self.touched {
-            let v = v as usize;
-            self.dist[v] = f64::INFINITY;
-            self.label[v] = NONE;
-            self.state[v] = FAR;
+            self.nodes[v as usize] = Node::default();
+        }
+        for &v in &self.frozen {
+            self.dist[v as usize] = f64::INFINITY;
+            self.label[v as usize] = NONE;
         }
         self.touched.clear();
         self.frozen.clear();
         self.heap.clear();
         if self.dist.len() < n {
+            self.nodes.resize(n, Node::default());
             self.dist.resize(n, f64::INFINITY);
             self.label.resize(n, NONE);
-            self.state.resize(n, FAR);
-            self.is_target.resize(n, false);
         }
         self.n = n;
     }
