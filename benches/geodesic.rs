@@ -93,7 +93,13 @@ for _ in range(int(sys.argv[2])):
     t = time.perf_counter()
     d = solver.compute_distance([[(0, [])]])
     ts.append((time.perf_counter() - t) * 1e3)
-print(float(np.median(ts)), float(np.min(ts)))
+err = float('nan')
+if len(sys.argv) > 3:
+    r = np.array([float(l) for l in open(sys.argv[3]) if not l.startswith('#') and l.strip()])
+    if len(r) == len(d):
+        m = r > 0
+        err = float(np.mean(np.abs(d[m] - r[m]) / r[m]))
+print(float(np.median(ts)), float(np.min(ts)), err)
 "#;
 
 fn python() -> Option<String> {
@@ -112,15 +118,17 @@ fn python() -> Option<String> {
 }
 
 /// Median and minimum ms of geometry-central's fast marching from vertex 0 on the OFF file
-/// `path`.
-fn time_gc(py: &str, path: &Path) -> Option<(f64, f64)> {
-    let out = Command::new(py)
-        .env("OPENBLAS_NUM_THREADS", "1")
+/// `path`, and its mean relative error against `reference` (NaN without one).
+fn time_gc(py: &str, path: &Path, reference: Option<&Path>) -> Option<(f64, f64, f64)> {
+    let mut cmd = Command::new(py);
+    cmd.env("OPENBLAS_NUM_THREADS", "1")
         .args(["-c", PY_SCRIPT])
         .arg(path)
-        .arg(RUNS.to_string())
-        .output()
-        .ok()?;
+        .arg(RUNS.to_string());
+    if let Some(r) = reference {
+        cmd.arg(r);
+    }
+    let out = cmd.output().ok()?;
     if !out.status.success() {
         eprintln!(
             "potpourri3d failed: {}",
@@ -130,7 +138,7 @@ fn time_gc(py: &str, path: &Path) -> Option<(f64, f64)> {
     }
     let text = String::from_utf8_lossy(&out.stdout);
     let mut it = text.split_whitespace().map(|s| s.parse::<f64>().ok());
-    Some((it.next()??, it.next()??))
+    Some((it.next()??, it.next()??, it.next()??))
 }
 
 fn mean_relative_error(d: &[f64], reference: &Path) -> Option<f64> {
@@ -182,22 +190,23 @@ fn main() {
             cases.push(("icosphere(6, 1.0)".into(), sphere, path, None));
         }
     }
-    println!("| mesh | #V | ours median ms | geometry-central median ms | ratio | ours mean rel. error | ours min ms | geometry-central min ms |");
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("| mesh | #V | ours median ms | geometry-central median ms | ratio | ours mean rel. error | geometry-central mean rel. error | ours min ms | geometry-central min ms |");
+    println!("|---|---|---|---|---|---|---|---|---|");
     for (name, mesh, path, reference) in &cases {
         let (ours, ours_min, d) = time_ours(mesh);
-        let gc_both = py.as_deref().and_then(|py| time_gc(py, path));
-        let (gc, gc_min) = (gc_both.map(|g| g.0), gc_both.map(|g| g.1));
-        let err = reference
-            .as_deref()
-            .and_then(|r| mean_relative_error(&d, r));
+        let reference = reference.as_deref().filter(|r| r.exists());
+        let gc_all = py.as_deref().and_then(|py| time_gc(py, path, reference));
+        let (gc, gc_min) = (gc_all.map(|g| g.0), gc_all.map(|g| g.1));
+        let gc_err = gc_all.map(|g| g.2).filter(|e| e.is_finite());
+        let err = reference.and_then(|r| mean_relative_error(&d, r));
         let fmt = |x: Option<f64>, s: &str| x.map_or("–".to_string(), |x| format!("{x:.2}{s}"));
         println!(
-            "| {name} | {} | {ours:.2} | {} | {} | {} | {ours_min:.2} | {} |",
+            "| {name} | {} | {ours:.2} | {} | {} | {} | {} | {ours_min:.2} | {} |",
             mesh.n_vertices(),
             fmt(gc, ""),
             fmt(gc.map(|g| g / ours), "×"),
             fmt(err.map(|e| 100.0 * e), "%"),
+            fmt(gc_err.map(|e| 100.0 * e), "%"),
             fmt(gc_min, ""),
         );
     }
