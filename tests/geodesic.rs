@@ -519,3 +519,66 @@ fn bad_arguments_are_errors() {
     ));
     assert!(geodesic_distances(&mesh, &[20]).is_err());
 }
+
+/// Shortest paths along mesh edges (Dijkstra), #V, `+inf` where unreachable.
+fn edge_graph_distances(mesh: &TriMesh, src: u32) -> Vec<f64> {
+    use std::cmp::Reverse;
+    use std::collections::BinaryHeap;
+    let mut d = vec![f64::INFINITY; mesh.n_vertices()];
+    let mut heap = BinaryHeap::new();
+    d[src as usize] = 0.0;
+    heap.push(Reverse((0u64, src)));
+    while let Some(Reverse((bits, v))) = heap.pop() {
+        let dv = f64::from_bits(bits);
+        if dv > d[v as usize] {
+            continue;
+        }
+        for &w in mesh.vertex_neighbors(v) {
+            let nd = dv + mesh.distance(v, w);
+            if nd < d[w as usize] {
+                d[w as usize] = nd;
+                heap.push(Reverse((nd.to_bits(), w)));
+            }
+        }
+    }
+    d
+}
+
+#[test]
+fn bounded_by_straight_lines_and_edge_paths_on_real_meshes() {
+    // Geodesics are never shorter than the straight segment, and fast marching (which keeps
+    // the edge updates) never exceeds the shortest edge path; components without the source
+    // stay unreached. Includes degenerate triangles and a 3-component mesh.
+    for rel in [
+        "meshes/degtri_sliding.off",
+        "meshes/blobby_3cc.off",
+        "meshes/elephant.off",
+        "meshes/knot1.off",
+    ] {
+        let Some(path) = common::shared(rel) else {
+            return;
+        };
+        let mesh = load(&path);
+        let d = full(&mesh, &[Source::at(0)]);
+        let graph = edge_graph_distances(&mesh, 0);
+        let comp = mesh.components();
+        let p0 = mesh.position(0);
+        let reached = d.iter().filter(|x| x.is_finite()).count();
+        eprintln!("{rel}: {} vertices, {reached} reached", mesh.n_vertices());
+        for v in 0..mesh.n_vertices() {
+            assert!(!d[v].is_nan(), "{rel}: vertex {v} is NaN");
+            assert_eq!(d[v].is_finite(), comp[v] == comp[0], "{rel}: vertex {v}");
+            if d[v].is_finite() {
+                let line = euclid(p0, mesh.position(v as u32));
+                assert!(
+                    d[v] >= line * (1.0 - 1e-6) - 1e-9,
+                    "{rel}: vertex {v} below the chord"
+                );
+                assert!(
+                    d[v] <= graph[v] * (1.0 + 1e-6) + 1e-9,
+                    "{rel}: vertex {v} above Dijkstra"
+                );
+            }
+        }
+    }
+}

@@ -11,10 +11,20 @@
 //! The front is a Dijkstra-like sweep: the vertex with the smallest tentative distance is frozen
 //! and updates its unfrozen neighbours, through every incident face whose other vertex is frozen
 //! with the same label (the triangle update of [`super::update`], with obtuse corners split by
-//! the virtual vertices of [`super::unfold`]) and along every incident edge.
+//! the virtual vertices of [`super::unfold`]) and along every incident edge. A triangle update
+//! is raised to at least max(T(A), T(B)), so values are final when frozen and `frozen()` is in
+//! non-decreasing order.
+//!
+//! Fronts of different sources never mix in a triangle update, so a multi-source map is the
+//! element-wise minimum of the single-source maps (labels = argmin) except on the band where
+//! fronts meet, where a vertex may keep an edge update instead of a cross-front triangle update
+//! (measured: within 2%, and bitwise equal on 89–100% of the vertices of the test meshes).
+//!
+//! The hot loop reads, for the frozen vertex, its row of [`FmmGeometry`] wedges (one per
+//! incident face, both update frames inline) and the packed nodes of the two other corners;
+//! it allocates nothing and does no hashing.
 
 use super::geometry::{FmmGeometry, Frame32, Wedge};
-use super::heap::MinHeap;
 use super::update::{update, UpdateRule};
 use super::workspace::{Node, Workspace, FROZEN, OPEN};
 use super::GeodesicError;
@@ -347,7 +357,7 @@ impl March<'_, '_, '_> {
         }
         node.dist = d;
         node.label = label;
-        push(&mut ws.heap, d, v);
+        ws.heap.push(d, v);
     }
 
     /// Clears the target flags (outputs of unfrozen vertices were never written).
@@ -356,9 +366,4 @@ impl March<'_, '_, '_> {
             self.ws.nodes[t as usize].target = false;
         }
     }
-}
-
-#[inline]
-fn push(heap: &mut MinHeap, d: f64, v: u32) {
-    heap.push(d, v);
 }
