@@ -160,6 +160,28 @@ fn mean_relative_error(d: &[f64], reference: &Path) -> Option<f64> {
     Some(pairs.iter().map(|(a, b)| (a - b).abs() / b).sum::<f64>() / pairs.len() as f64)
 }
 
+/// Mean µs and mean frozen vertices of `count` small fronts (radius 2% of the bounding-box
+/// diagonal) from evenly spread sources, reusing one workspace: the confined fronts of §3.2.
+fn time_confined(mesh: &TriMesh, count: usize) -> (f64, f64) {
+    let geom = FmmGeometry::new(mesh);
+    let mut ws = Workspace::new(mesh.n_vertices());
+    let opts = FmmOptions {
+        max_distance: 0.02 * mesh.diagonal(),
+        ..FmmOptions::default()
+    };
+    let step = (mesh.n_vertices() / count).max(1);
+    let mut frozen = 0usize;
+    let t = Instant::now();
+    for i in 0..count {
+        let src = [Source::at(((i * step) % mesh.n_vertices()) as u32)];
+        if let Ok(stats) = fast_marching(mesh, &geom, &src, &opts, &mut ws) {
+            frozen += stats.frozen;
+        }
+    }
+    let us = t.elapsed().as_secs_f64() * 1e6 / count as f64;
+    (us, frozen as f64 / count as f64)
+}
+
 fn main() {
     let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data");
     let tmp = tempfile::tempdir().ok();
@@ -208,6 +230,12 @@ fn main() {
             fmt(err.map(|e| 100.0 * e), "%"),
             fmt(gc_err.map(|e| 100.0 * e), "%"),
             fmt(gc_min, ""),
+        );
+    }
+    for (name, mesh, _, _) in &cases {
+        let (us, frozen) = time_confined(mesh, 2000);
+        println!(
+            "\nconfined fronts on {name}: {us:.1} µs per front, {frozen:.0} vertices frozen per front (radius 2% of the diagonal, one workspace)"
         );
     }
 }
