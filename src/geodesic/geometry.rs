@@ -201,3 +201,41 @@ fn obtuse_corners(
     }
     virt
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes::grid_plane;
+
+    #[test]
+    fn right_angles_are_not_unfolded() {
+        let g = FmmGeometry::new(&grid_plane(6, 4, 1.0, 1.0));
+        assert_eq!(g.n_unfolded(), 0);
+        assert_eq!(g.wedges.len(), 3 * g.n_faces());
+        assert_eq!(g.n_vertices(), 35);
+    }
+
+    #[test]
+    fn obtuse_corner_gets_its_virtual_vertex() {
+        // Obtuse triangle (C=2 over A=0, B=1) with a vertex 3 straight below C.
+        let p = vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.5, 0.1, 0.0],
+            [0.5, -0.8, 0.0],
+        ];
+        let mesh = TriMesh::new(p, vec![[2, 0, 1], [0, 3, 1]]).expect("valid mesh");
+        let g = FmmGeometry::new(&mesh);
+        assert_eq!(g.n_unfolded(), 1);
+        let vc = g.virtuals[0];
+        assert_eq!(vc.d, 3);
+        // C over A → D: |AD| = √(0.25 + 0.64); C is 0.9 from D.
+        assert!((vc.ad.c - 0.89f64.sqrt()).abs() < 1e-12);
+        let cd = ((vc.ad.x - vc.ad.c).powi(2) + vc.ad.y.powi(2)).sqrt();
+        assert!((cd - 0.9).abs() < 1e-12);
+        // Wedge of vertex 2 in face 0: j = 0, k = 1; fj is 0 over 1 → 2.
+        let w = g.wedges(2)[0];
+        assert_eq!((w.j, w.k), (0, 1));
+        assert!((w.fk.c() - 0.26f64.sqrt()).abs() < 1e-7);
+    }
+}
