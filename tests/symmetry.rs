@@ -320,6 +320,37 @@ fn tolerance_rejects_far_matches() {
 }
 
 #[test]
+fn later_rounds_match_vertices_that_lost_their_partner() {
+    // Points on the line y = z = 0: A = 1, A2 = 1.05, B = −1.02, C = −1.2, and a triangle on the
+    // plane x = 0. Mirrored, A and A2 are both nearest to B, which takes A; A2 and C are then
+    // each other's nearest unmatched mirror (distance 0.15).
+    let positions = vec![
+        [1.0, 0.0, 0.0],
+        [1.05, 0.0, 0.0],
+        [-1.02, 0.0, 0.0],
+        [-1.2, 0.0, 0.0],
+        [0.0, 5.0, 0.0],
+        [0.0, 6.0, 0.0],
+        [0.0, 5.0, 1.0],
+    ];
+    let mesh = TriMesh::new(positions, vec![[4, 5, 6]]).unwrap();
+    let plane = Plane::through([0.0; 3], [1.0, 0.0, 0.0]).unwrap();
+    let one = DeriveOptions {
+        rounds: 1,
+        ..DeriveOptions::default()
+    };
+    let d1 = derive_from_plane(&mesh, &plane, &one);
+    assert_eq!(d1.map.as_slice(), &[2, 1, 0, 3, 4, 5, 6]);
+    assert_eq!((d1.n_unmatched, d1.n_on_plane), (2, 3));
+    let d3 = derive_from_plane(&mesh, &plane, &DeriveOptions::default());
+    assert_eq!(d3.map.as_slice(), &[2, 3, 0, 1, 4, 5, 6]);
+    assert_eq!((d3.n_unmatched, d3.n_on_plane), (0, 3));
+    assert!((d3.max_error * mesh.diagonal() - 0.15).abs() < 1e-12);
+    // Errors over the 7 matched vertices: 0 ×3, 0.02 ×2, 0.15 ×2; the median is 0.02.
+    assert!((d3.median_error * mesh.diagonal() - 0.02).abs() < 1e-12);
+}
+
+#[test]
 fn derive_auto_after_a_rigid_motion() {
     let mesh = lopsided_sphere();
     let expected = exact_x_mirror(&mesh);
@@ -372,4 +403,139 @@ fn shared_symmetry_files_are_involutions() {
         assert_eq!(fixed, n_fixed, "{rel}");
         assert!(!map.is_identity());
     }
+}
+
+// ---------------------------------------------------------------- real meshes
+// TEMPORARY (development check): `load_positions_and_faces` is a throwaway OFF/OBJ reader
+// because the mesh readers are not on this branch. At merge, replace it with
+// `meshpatch::mesh::io::read_mesh(path)?.mesh`.
+
+fn load_positions_and_faces(path: &Path) -> TriMesh {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut positions = Vec::new();
+    let mut triangles = Vec::new();
+    let is_off = path.extension().is_some_and(|e| e == "off");
+    if is_off {
+        let mut tokens = text
+            .lines()
+            .map(|l| l.split('#').next().unwrap_or(""))
+            .flat_map(str::split_whitespace)
+            .skip(1);
+        let mut next = || tokens.next().unwrap();
+        let (nv, nf): (usize, usize) = (next().parse().unwrap(), next().parse().unwrap());
+        next();
+        for _ in 0..nv {
+            positions.push([0, 1, 2].map(|_| next().parse::<f64>().unwrap()));
+        }
+        for _ in 0..nf {
+            let k: usize = next().parse().unwrap();
+            let f: Vec<u32> = (0..k).map(|_| next().parse().unwrap()).collect();
+            for i in 1..k - 1 {
+                triangles.push([f[0], f[i], f[i + 1]]);
+            }
+        }
+    } else {
+        for line in text.lines() {
+            let mut t = line.split_whitespace();
+            match t.next() {
+                Some("v") => positions.push([0, 1, 2].map(|_| t.next().unwrap().parse().unwrap())),
+                Some("f") => {
+                    let f: Vec<u32> = t
+                        .map(|c| c.split('/').next().unwrap().parse::<u32>().unwrap() - 1)
+                        .collect();
+                    for i in 1..f.len() - 1 {
+                        triangles.push([f[0], f[i], f[i + 1]]);
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    TriMesh::new(positions, triangles).unwrap()
+}
+
+/// Derives the map of a shared mesh automatically and returns the fraction of vertices whose
+/// partner agrees with the shared `.sym.txt` map.
+fn auto_agreement(mesh_rel: &str, sym_rel: &str) -> Option<f64> {
+    let mesh_path = common::shared(mesh_rel)?;
+    let sym_path = common::shared(sym_rel)?;
+    let mesh = load_positions_and_faces(&mesh_path);
+    let truth = meshpatch::symmetry::read_symmetry_for(&sym_path, false, &mesh).unwrap();
+    let start = std::time::Instant::now();
+    let d = derive_auto(&mesh, &DeriveOptions::default());
+    let secs = start.elapsed().as_secs_f64();
+    let same = (0..mesh.n_vertices() as u32)
+        .filter(|&i| d.map.partner(i) == truth.partner(i))
+        .count();
+    let agree = same as f64 / mesh.n_vertices() as f64;
+    eprintln!(
+        "{mesh_rel}: agreement {:.3}% ({same}/{}), median error {:.2e}, max {:.2e}, \
+         unmatched {}, on plane {}, plane {:?}, {secs:.3} s",
+        100.0 * agree,
+        mesh.n_vertices(),
+        d.median_error,
+        d.max_error,
+        d.n_unmatched,
+        d.n_on_plane,
+        d.plane
+    );
+    Some(agree)
+}
+
+#[test]
+fn derive_auto_matches_shared_maps() {
+    for (mesh, sym) in [
+        ("tosca/cat0.off", "tosca/cat0.sym.txt"),
+        ("tosca/dog0.off", "tosca/dog0.sym.txt"),
+        ("tosca/horse0.off", "tosca/horse0.sym.txt"),
+        (
+            "spot/spot_triangulated.obj",
+            "spot/spot_triangulated.sym.txt",
+        ),
+        (
+            "face/canonical_face_model.obj",
+            "face/canonical_face_model.sym.txt",
+        ),
+    ] {
+        let Some(agree) = auto_agreement(mesh, sym) else {
+            return;
+        };
+        // Measured: 100% on all five (exact mirror meshes).
+        assert_eq!(agree, 1.0, "{mesh}");
+    }
+}
+
+#[test]
+fn derive_auto_on_moved_cat() {
+    let Some(path) = common::shared("tosca/cat0.off") else {
+        return;
+    };
+    let Some(sym) = common::shared("tosca/cat0.sym.txt") else {
+        return;
+    };
+    let mesh = load_positions_and_faces(&path);
+    let truth = meshpatch::symmetry::read_symmetry_for(&sym, false, &mesh).unwrap();
+    let moved: Vec<[f64; 3]> = mesh
+        .positions()
+        .iter()
+        .map(|&p| {
+            let r = rotate([0.3, -0.5, 0.8], 0.7, p);
+            [r[0] + 10.0, r[1] - 20.0, r[2] + 5.0]
+        })
+        .collect();
+    let moved = TriMesh::new(moved, mesh.triangles().to_vec()).unwrap();
+    let d = derive_auto(&moved, &DeriveOptions::default());
+    let same = (0..mesh.n_vertices() as u32)
+        .filter(|&i| d.map.partner(i) == truth.partner(i))
+        .count();
+    eprintln!(
+        "moved cat0: agreement {same}/{}, median {:.2e}, max {:.2e}, unmatched {}, plane {:?}",
+        mesh.n_vertices(),
+        d.median_error,
+        d.max_error,
+        d.n_unmatched,
+        d.plane
+    );
+    assert_eq!(same, mesh.n_vertices());
+    assert_eq!(d.n_unmatched, 0);
 }

@@ -5,7 +5,10 @@
 //! k-d tree query (`kiddo`). Only mutual matches (i → j and j → i) are kept, which makes the map
 //! an involution; a vertex without a mutual match (or whose match is further than the tolerance)
 //! maps to itself and is counted as unmatched. A vertex whose reflection is nearest to itself
-//! lies on the plane and is self-symmetric.
+//! lies on the plane and is self-symmetric. On meshes that are only approximately symmetric
+//! (irregular sampling, duplicated seam vertices) many vertices lose their mutual match; further
+//! rounds ([`DeriveOptions::rounds`]) match the still-unmatched vertices among themselves the
+//! same way, which keeps the map an involution.
 
 use kiddo::immutable::float::kdtree::ImmutableKdTree;
 use kiddo::SquaredEuclidean;
@@ -18,14 +21,28 @@ use crate::mesh::TriMesh;
 
 /// Options for deriving a symmetry map from a plane ([`derive_from_plane`]) or from an
 /// automatically fitted plane ([`super::derive_auto`]).
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct DeriveOptions {
     /// Largest accepted distance between a vertex's mirror image and its partner, as a fraction
     /// of the bounding-box diagonal; mutual matches further apart are rejected (the vertices map
     /// to themselves). `None` accepts every mutual match. Default `None`.
     pub tolerance: Option<f64>,
+    /// Matching rounds: round 1 matches every vertex; each further round matches the vertices
+    /// still unmatched among themselves (mutual nearest mirror neighbours, never a vertex to
+    /// itself) and stops early when it adds nothing. 0 counts as 1. Default 3.
+    pub rounds: usize,
     /// How [`super::derive_auto`] fits the plane (unused by [`derive_from_plane`]).
     pub fit: PlaneFitOptions,
+}
+
+impl Default for DeriveOptions {
+    fn default() -> Self {
+        DeriveOptions {
+            tolerance: None,
+            rounds: 3,
+            fit: PlaneFitOptions::default(),
+        }
+    }
 }
 
 /// A symmetry map derived from a mirror plane, with its quality.
@@ -69,32 +86,46 @@ pub(crate) fn derive_with_index(
     ws: &mut MatchBuffers,
 ) -> DerivedSymmetry {
     let positions = mesh.positions();
-    index.match_reflected(positions, plane, &mut ws.nearest, &mut ws.distance);
+    let n = positions.len();
     let unit = diagonal_unit(mesh);
     let limit = opts.tolerance.map_or(f64::INFINITY, |t| t * unit);
-    let (nn, dist) = (&ws.nearest, &ws.distance);
-    let accepted = |i: usize| {
-        let j = nn[i] as usize;
-        nn[j] as usize == i && dist[i] <= limit && dist[j] <= limit
-    };
-    let map: Vec<u32> = (0..nn.len())
-        .map(|i| if accepted(i) { nn[i] } else { i as u32 })
-        .collect();
+    index.match_reflected(positions, plane, &mut ws.nearest, &mut ws.distance);
+    let mut map: Vec<u32> = (0..n as u32).collect();
+    // Mirror error of each matched vertex (position units); NaN while unmatched.
+    let mut error = vec![f64::NAN; n];
+    let n_on_plane = accept_mutual(&ws.nearest, &ws.distance, limit, None, &mut map, &mut error);
+    for _ in 1..opts.rounds {
+        let rest: Vec<u32> = (0..n as u32)
+            .filter(|&i| error[i as usize].is_nan())
+            .collect();
+        if rest.len() < 2 {
+            break;
+        }
+        let points: Vec<[f64; 3]> = rest.iter().map(|&i| positions[i as usize]).collect();
+        let (mut nearest, mut distance) = (vec![0; rest.len()], vec![0.0; rest.len()]);
+        PointIndex::new(&points).match_reflected(&points, plane, &mut nearest, &mut distance);
+        let before = rest.len();
+        accept_mutual(
+            &nearest,
+            &distance,
+            limit,
+            Some(&rest),
+            &mut map,
+            &mut error,
+        );
+        if error.iter().filter(|e| e.is_nan()).count() == before {
+            break;
+        }
+    }
     ws.scratch.clear();
-    ws.scratch.extend(
-        (0..nn.len())
-            .filter(|&i| accepted(i))
-            .map(|i| dist[i] / unit),
-    );
-    let n_on_plane = (0..nn.len())
-        .filter(|&i| nn[i] as usize == i && dist[i] <= limit)
-        .count();
-    let n_unmatched = nn.len() - ws.scratch.len();
+    ws.scratch
+        .extend(error.iter().filter(|e| !e.is_nan()).map(|e| e / unit));
+    let n_unmatched = n - ws.scratch.len();
     let max_error = ws.scratch.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let median_error = lower_median(&mut ws.scratch);
     DerivedSymmetry {
-        // Invariant: accepted(i) with partner j implies accepted(j) with partner i (the test is
-        // symmetric in i and j), and every other vertex maps to itself: an involution in range.
+        // Invariant: accept_mutual pairs vertices two by two (or fixes one), each at most once,
+        // and leaves every other vertex mapped to itself: an involution in range.
         map: SymmetryMap::from_vec_unchecked(map),
         plane: *plane,
         median_error,
@@ -106,6 +137,34 @@ pub(crate) fn derive_with_index(
         n_unmatched,
         n_on_plane,
     }
+}
+
+/// Accepts the mutual matches of one round: point a (of `nearest`/`distance`, one entry per
+/// point) pairs with b = `nearest[a]` when `nearest[b] == a` and both distances are within
+/// `limit`. Points are mesh vertices (`ids` = `None`, and a point may match itself) or the
+/// vertices `ids[a]` (later rounds, no self matches). Writes `map` and `error` of accepted
+/// vertices (#V each) and returns the number of self matches. O(points).
+fn accept_mutual(
+    nearest: &[u32],
+    distance: &[f64],
+    limit: f64,
+    ids: Option<&[u32]>,
+    map: &mut [u32],
+    error: &mut [f64],
+) -> usize {
+    let vertex = |a: usize| ids.map_or(a as u32, |ids| ids[a]);
+    let mut n_self = 0;
+    for a in 0..nearest.len() {
+        let b = nearest[a] as usize;
+        let mutual = nearest[b] as usize == a && distance[a] <= limit && distance[b] <= limit;
+        if !mutual || (a == b && ids.is_some()) {
+            continue;
+        }
+        n_self += usize::from(a == b);
+        map[vertex(a) as usize] = vertex(b);
+        error[vertex(a) as usize] = distance[a];
+    }
+    n_self
 }
 
 /// The bounding-box diagonal of `mesh`, or 1 for a mesh with a single point, so errors can be
