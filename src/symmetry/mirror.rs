@@ -66,7 +66,9 @@ pub struct DerivedSymmetry {
 
 /// Derives the symmetry map of `mesh` for the mirror `plane`: each vertex is reflected, matched
 /// to its nearest vertex (exact k-d tree query), and mutual matches within `opts.tolerance` are
-/// kept; every other vertex maps to itself (see the module doc).
+/// kept; `opts.rounds − 1` further rounds match the remaining vertices among themselves; every
+/// other vertex maps to itself (see the module doc). `plane.normal` must be a unit vector (as
+/// made by [`Plane::through`] and [`Plane::axis`]).
 ///
 /// Returns the map with its median and maximum mirror error (fractions of the bounding-box
 /// diagonal) and the number of unmatched vertices. Deterministic. Cost: O(#V log #V) to build

@@ -28,7 +28,9 @@ impl std::str::FromStr for Axis {
     }
 }
 
-/// A plane: the points x with `normal · x = offset`. `normal` is a unit vector.
+/// A plane: the points x with `normal · x = offset`. `normal` is a unit vector: build planes
+/// with [`Plane::through`] or [`Plane::axis`], which guarantee it; with a non-unit normal
+/// [`Plane::reflect`] is not a reflection.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plane {
     /// Unit normal.
