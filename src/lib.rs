@@ -7,6 +7,7 @@
 //! - [`mesh`]: the [`mesh::TriMesh`] type with its derived topology and geometry, readers and
 //!   writers for OBJ, OFF, PLY and STL, and validation (paper §1.4).
 //! - [`geodesic`]: fast-marching geodesic distances with front controls (paper §2.2, §3.2–3.3).
+//! - [`symmetry`]: bilateral symmetry maps: load, validate, derive from a mirror plane (§1.4).
 //! - [`shapes`]: procedural meshes owned by the project (built-in defaults and test fixtures).
 //!
 //! The library does no printing and, apart from the explicit readers and writers in
@@ -19,6 +20,7 @@ pub mod error;
 pub mod geodesic;
 pub mod mesh;
 pub mod shapes;
+pub mod symmetry;
 pub mod timings;
 
 pub use error::MeshError;
