@@ -1,6 +1,6 @@
 //! Procedural meshes owned by the project: the built-in default inputs and the test fixtures.
 //!
-//! Every generator is deterministic and returns a valid [`TriMesh`]. Shapes that are bilaterally
+//! Every generator is deterministic and returns a valid [`TriMesh`](crate::TriMesh). Shapes that are bilaterally
 //! symmetric by construction also return their exact vertex symmetry map (paper §1.4: each
 //! vertex i has a partner i'), so symmetry can be checked vertex by vertex.
 //!
