@@ -19,6 +19,7 @@ pub mod color;
 pub mod error;
 pub mod geodesic;
 pub mod mesh;
+pub mod render;
 pub mod shapes;
 pub mod symmetry;
 pub mod timings;
