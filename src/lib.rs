@@ -8,6 +8,7 @@
 //!   writers for OBJ, OFF, PLY and STL, and validation (paper §1.4).
 //! - [`geodesic`]: fast-marching geodesic distances with front controls (paper §2.2, §3.2–3.3).
 //! - [`symmetry`]: bilateral symmetry maps: load, validate, derive from a mirror plane (§1.4).
+//! - [`render`]: pinhole cameras, z-buffer rasterization and shaded previews.
 //! - [`shapes`]: procedural meshes owned by the project (built-in defaults and test fixtures).
 //!
 //! The library does no printing and, apart from the explicit readers and writers in
