@@ -3,8 +3,11 @@
 
 mod common;
 
-use meshpatch::mesh::io::{parse_mesh, read_mesh, reader_warnings};
-use meshpatch::mesh::{LoadedMesh, MeshWarning};
+use meshpatch::mesh::io::{
+    encode_obj, encode_ply, parse_mesh, read_mesh, reader_warnings, write_obj, write_ply,
+};
+use meshpatch::mesh::{Attributes, LoadedMesh, MeshWarning};
+use meshpatch::TriMesh;
 use std::path::Path;
 
 fn load(rel: &str) -> Option<LoadedMesh> {
@@ -165,4 +168,112 @@ fn hand_written_obj_with_negative_indices_and_quads() {
         r,
         vec!["2 polygon(s) with more than 3 vertices fan-triangulated"]
     );
+}
+
+/// A unit square split into two triangles plus an apex (4 triangles), with colours k/255,
+/// f32-exact UVs and a scalar field.
+fn small_mesh() -> (TriMesh, Attributes) {
+    let positions = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.5, 0.5, 0.1 + 0.2], // not exactly 0.3: checks bit-exact output
+    ];
+    let triangles = vec![[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]];
+    let mesh = TriMesh::new(positions, triangles).expect("valid");
+    let attrs = Attributes {
+        vertex_colors: Some(
+            [
+                [255, 0, 0],
+                [0, 255, 0],
+                [0, 0, 255],
+                [10, 20, 30],
+                [128, 64, 1],
+            ]
+            .iter()
+            .map(|c| c.map(|k| k as f32 / 255.0))
+            .collect(),
+        ),
+        vertex_uvs: Some(vec![
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [1.0, 1.0],
+            [0.0, 1.0],
+            [0.5, 0.25],
+        ]),
+        corner_uvs: None,
+        scalars: vec![
+            (
+                "geodesic".to_string(),
+                vec![0.0, 1.0, 2.0_f64.sqrt(), 1.0, 0.1],
+            ),
+            ("label".to_string(), vec![3.0, -1.0, 0.0, 7.0, 1e300]),
+        ],
+    };
+    (mesh, attrs)
+}
+
+#[test]
+fn ply_round_trip_is_exact() {
+    let (mesh, attrs) = small_mesh();
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("round.ply");
+    write_ply(&path, &mesh, &attrs).expect("write");
+    let back = read_mesh(&path).expect("read back");
+    assert_eq!(back.mesh.positions(), mesh.positions());
+    assert_eq!(back.mesh.triangles(), mesh.triangles());
+    assert_eq!(back.attributes, attrs);
+    // Corner UVs travel as a face texcoord list (float).
+    let with_corners = Attributes {
+        corner_uvs: Some(
+            (0..12)
+                .map(|k| [k as f64 / 8.0, 1.0 - k as f64 / 16.0])
+                .collect(),
+        ),
+        ..Attributes::default()
+    };
+    let bytes = encode_ply(&mesh, &with_corners).expect("encode");
+    let back = parse_mesh(&bytes, Path::new("c.ply")).expect("parse");
+    assert_eq!(back.attributes, with_corners);
+}
+
+#[test]
+fn obj_round_trip_is_exact() {
+    let (mesh, attrs) = small_mesh();
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("round.obj");
+    write_obj(&path, &mesh, &attrs).expect("write");
+    let back = read_mesh(&path).expect("read back");
+    assert_eq!(back.mesh.positions(), mesh.positions());
+    assert_eq!(back.mesh.triangles(), mesh.triangles());
+    assert_eq!(back.attributes.vertex_colors, attrs.vertex_colors);
+    // Vertex UVs come back per corner.
+    let uvs = attrs.vertex_uvs.as_ref().expect("uvs");
+    let expected: Vec<[f64; 2]> = mesh
+        .triangles()
+        .iter()
+        .flatten()
+        .map(|&v| uvs[v as usize])
+        .collect();
+    assert_eq!(back.attributes.corner_uvs, Some(expected.clone()));
+    // Corner UVs are written deduplicated and read back unchanged.
+    let corner = Attributes {
+        corner_uvs: Some(expected),
+        ..Attributes::default()
+    };
+    let text = encode_obj(&mesh, &corner).expect("encode");
+    assert_eq!(text.lines().filter(|l| l.starts_with("vt ")).count(), 5);
+    let back = parse_mesh(text.as_bytes(), Path::new("c.obj")).expect("parse");
+    assert_eq!(back.attributes, corner);
+}
+
+#[test]
+fn middlebury_visual_hull_reads() {
+    let Some(m) = load("middlebury/templeSparseRing/templeSR_visualhull.ply") else {
+        return;
+    };
+    assert_eq!((m.mesh.n_vertices(), m.mesh.n_faces()), (71_778, 143_572));
+    // The visual hull is watertight.
+    assert_eq!(m.mesh.n_boundary_edges(), 0);
 }
