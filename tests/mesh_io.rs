@@ -4,7 +4,8 @@
 mod common;
 
 use meshpatch::mesh::io::{
-    encode_obj, encode_ply, parse_mesh, read_mesh, reader_warnings, write_obj, write_ply,
+    encode_obj, encode_ply, parse_mesh, read_mesh, reader_warnings, weld_by_position, write_obj,
+    write_ply,
 };
 use meshpatch::mesh::{Attributes, LoadedMesh, MeshWarning};
 use meshpatch::TriMesh;
@@ -276,4 +277,141 @@ fn middlebury_visual_hull_reads() {
     assert_eq!((m.mesh.n_vertices(), m.mesh.n_faces()), (71_778, 143_572));
     // The visual hull is watertight.
     assert_eq!(m.mesh.n_boundary_edges(), 0);
+}
+
+/// A binary STL of `facets` (corners as f32), with `head` at the start of the 80-byte header.
+fn binary_stl(head: &[u8], facets: &[[[f32; 3]; 3]]) -> Vec<u8> {
+    let mut b = vec![b' '; 80];
+    b[..head.len()].copy_from_slice(head);
+    b.extend_from_slice(&(facets.len() as u32).to_le_bytes());
+    for f in facets {
+        b.extend_from_slice(&[0u8; 12]);
+        for c in f.iter().flatten() {
+            b.extend_from_slice(&c.to_le_bytes());
+        }
+        b.extend_from_slice(&[0, 0]);
+    }
+    b
+}
+
+/// The 12 facets of the cube [0,1]^3, outward-wound, as STL corner triples.
+fn cube_facets() -> Vec<[[f32; 3]; 3]> {
+    let v = |i: usize| [(i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32];
+    let quads = [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ];
+    quads
+        .iter()
+        .flat_map(|q| [[v(q[0]), v(q[1]), v(q[2])], [v(q[0]), v(q[2]), v(q[3])]])
+        .collect()
+}
+
+#[test]
+fn stl_ascii_and_binary_weld_the_cube() {
+    let facets = cube_facets();
+    let bin = binary_stl(b"solid cube (binary despite the keyword)", &facets);
+    let mut ascii = String::from("solid cube\n");
+    for f in &facets {
+        ascii += "  facet normal 0 0 0\n    outer loop\n";
+        for c in f {
+            ascii += &format!("      vertex {} {} {}\n", c[0], c[1], c[2]);
+        }
+        ascii += "    endloop\n  endfacet\n";
+    }
+    ascii += "endsolid cube\n";
+    let a = parse("cube.stl", &ascii);
+    let b = parse_mesh(&bin, Path::new("cube.STL")).expect("binary");
+    for m in [&a, &b] {
+        assert_eq!((m.mesh.n_vertices(), m.mesh.n_faces()), (8, 12));
+        assert_eq!(m.mesh.n_boundary_edges(), 0);
+        assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+        // First-seen order: facet 0 is (v0, v2, v3).
+        assert_eq!(
+            m.mesh.positions()[..3],
+            [[0.0; 3], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]]
+        );
+    }
+    assert_eq!(a.mesh.triangles(), b.mesh.triangles());
+}
+
+#[test]
+fn binary_ply_variants_agree_with_ascii() {
+    // The same tetrahedron as ascii, little- and big-endian binary with mixed types.
+    let pos: [[f32; 3]; 4] = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0],
+    ];
+    let faces: [[u32; 3]; 4] = [[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]];
+    let head = |fmt: &str| {
+        format!(
+            "ply\nformat {fmt} 1.0\nobj_info made by hand\nelement vertex 4\nproperty float32 x\n\
+             property float32 y\nproperty float32 z\nproperty int16 tag\nelement face 4\n\
+             property list uint8 uint32 vertex_indices\nend_header\n"
+        )
+    };
+    let mut ascii = head("ascii");
+    for (i, p) in pos.iter().enumerate() {
+        ascii += &format!("{} {} {} {}\n", p[0], p[1], p[2], -(i as i32));
+    }
+    for f in &faces {
+        ascii += &format!("3 {} {} {}\n", f[0], f[1], f[2]);
+    }
+    let mut le = head("binary_little_endian").into_bytes();
+    let mut be = head("binary_big_endian").into_bytes();
+    for (i, p) in pos.iter().enumerate() {
+        for c in p {
+            le.extend_from_slice(&c.to_le_bytes());
+            be.extend_from_slice(&c.to_be_bytes());
+        }
+        le.extend_from_slice(&(-(i as i16)).to_le_bytes());
+        be.extend_from_slice(&(-(i as i16)).to_be_bytes());
+    }
+    for f in &faces {
+        le.push(3);
+        be.push(3);
+        for v in f {
+            le.extend_from_slice(&v.to_le_bytes());
+            be.extend_from_slice(&v.to_be_bytes());
+        }
+    }
+    let a = parse("t.ply", &ascii);
+    for bytes in [&le, &be] {
+        let m = parse_mesh(bytes, Path::new("t.ply")).expect("binary");
+        assert_eq!(m.mesh.positions(), a.mesh.positions());
+        assert_eq!(m.mesh.triangles(), a.mesh.triangles());
+        assert_eq!(m.attributes, a.attributes);
+    }
+    assert_eq!(
+        a.attributes.scalars,
+        vec![("tag".to_string(), vec![0.0, -1.0, -2.0, -3.0])]
+    );
+    assert!(a.warnings.is_empty(), "{:?}", a.warnings);
+}
+
+#[test]
+fn lee_perry_smith_welds_to_distinct_positions() {
+    let Some(m) = load("face/LeePerrySmith.obj") else {
+        return;
+    };
+    let (w, map) = weld_by_position(&m).expect("weld");
+    assert_eq!(w.mesh.n_vertices(), 8_844);
+    assert_eq!(map.len(), 9_279);
+    assert_eq!(w.mesh.n_faces(), 17_684);
+    assert_eq!(w.attributes.corner_uvs, m.attributes.corner_uvs);
+    for (old, &new) in map.iter().enumerate() {
+        assert_eq!(w.mesh.positions()[new as usize], m.mesh.positions()[old]);
+    }
+    // Welding removes the seam boundaries: fewer boundary edges than before.
+    assert!(w.mesh.n_boundary_edges() < m.mesh.n_boundary_edges());
+    // Welding an already welded mesh changes nothing.
+    let (again, ident) = weld_by_position(&w).expect("weld again");
+    assert_eq!(again.mesh.positions(), w.mesh.positions());
+    assert!(ident.iter().enumerate().all(|(i, &j)| i as u32 == j));
 }

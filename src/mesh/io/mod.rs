@@ -20,13 +20,17 @@ pub mod off;
 pub mod ply;
 mod ply_header;
 pub mod ply_write;
+pub mod stl;
 mod text;
+pub mod weld;
 
 pub use atomic::write_atomic;
 pub use obj::{encode_obj, parse_obj, write_obj};
 pub use off::parse_off;
 pub use ply::parse_ply;
 pub use ply_write::{encode_ply, write_ply};
+pub use stl::parse_stl;
+pub use weld::weld_by_position;
 
 use super::{LoadedMesh, MeshWarning};
 use crate::error::MeshError;
@@ -108,10 +112,7 @@ pub fn parse_as(format: MeshFormat, bytes: &[u8], path: &Path) -> Result<LoadedM
         MeshFormat::Obj => parse_obj(bytes, path),
         MeshFormat::Off => parse_off(bytes, path),
         MeshFormat::Ply => parse_ply(bytes, path),
-        other => Err(MeshError::Unsupported {
-            path: path.to_path_buf(),
-            message: format!("{other:?} reader not built yet"),
-        }),
+        MeshFormat::Stl => parse_stl(bytes, path),
     }
 }
 
