@@ -415,3 +415,379 @@ fn lee_perry_smith_welds_to_distinct_positions() {
     assert_eq!(again.mesh.positions(), w.mesh.positions());
     assert!(ident.iter().enumerate().all(|(i, &j)| i as u32 == j));
 }
+
+/// Every file in `tests/malformed/` and a substring its error message must contain: for text
+/// formats `name:line:` (the file and the line at fault), otherwise the element or reason.
+const MALFORMED: &[(&str, &str)] = &[
+    // OFF
+    ("empty.off", "empty.off:1: empty file"),
+    (
+        "garbage.off",
+        "garbage.off:1: expected an OFF header keyword",
+    ),
+    (
+        "bad_header.off",
+        "bad_header.off:1: expected an OFF header keyword",
+    ),
+    ("binary.off", "binary.off: binary OFF is not supported"),
+    (
+        "truncated_header.off",
+        "truncated_header.off:2: end of file before the face count",
+    ),
+    (
+        "truncated_vertices.off",
+        "truncated_vertices.off:5: end of file in vertex 2",
+    ),
+    (
+        "truncated_faces.off",
+        "truncated_faces.off:7: end of file in face 1",
+    ),
+    (
+        "bad_number.off",
+        "bad_number.off:4: vertex 1: expected a coordinate, found 'zero'",
+    ),
+    (
+        "nan_coordinate.off",
+        "nan_coordinate.off:5: vertex 2 has a non-finite coordinate",
+    ),
+    (
+        "inf_coordinate.off",
+        "inf_coordinate.off:3: vertex 0 has a non-finite coordinate -inf",
+    ),
+    (
+        "index_out_of_range.off",
+        "index_out_of_range.off:17: face 3 refers to vertex 12 but there are 8 vertices",
+    ),
+    (
+        "negative_index.off",
+        "negative_index.off:6: face 0 refers to vertex -1",
+    ),
+    (
+        "repeated_vertex.off",
+        "repeated_vertex.off:8: face 1 repeats vertex 1",
+    ),
+    (
+        "two_vertex_face.off",
+        "two_vertex_face.off:6: face 0 has 2 vertices",
+    ),
+    (
+        "absurd_counts.off",
+        "absurd_counts.off:2: 1000000000000 vertices",
+    ),
+    (
+        "huge_counts.off",
+        "huge_counts.off:6: end of file in vertex 4",
+    ),
+    ("zero_faces.off", "zero_faces.off: mesh is empty: no faces"),
+    (
+        "coff_missing_colour.off",
+        "coff_missing_colour.off:4: vertex 1: 0 values after x y z",
+    ),
+    // OBJ
+    ("empty.obj", "empty.obj: mesh is empty"),
+    ("garbage.obj", "garbage.obj: mesh is empty"),
+    (
+        "bad_number.obj",
+        "bad_number.obj:3: expected a number, found 'x'",
+    ),
+    (
+        "bad_index.obj",
+        "bad_index.obj:4: face 0: expected a vertex index, found 'three'",
+    ),
+    (
+        "nan_coordinate.obj",
+        "nan_coordinate.obj:4: vertex 3 has a non-finite coordinate",
+    ),
+    (
+        "negative_out_of_range.obj",
+        "negative_out_of_range.obj:4: face 0 refers to vertex -5 (relative)",
+    ),
+    (
+        "index_zero.obj",
+        "index_zero.obj:4: face 0 uses vertex index 0",
+    ),
+    (
+        "forward_out_of_range.obj",
+        "forward_out_of_range.obj:5: face 1 refers to vertex 9 but there are 4 vertices",
+    ),
+    (
+        "two_vertex_face.obj",
+        "two_vertex_face.obj:4: face 0 has 2 vertices",
+    ),
+    (
+        "repeated_vertex.obj",
+        "repeated_vertex.obj:5: face 0 repeats vertex 2",
+    ),
+    (
+        "mixed_texcoords.obj",
+        "mixed_texcoords.obj:6: face 0: 2 of its 3 corners",
+    ),
+    (
+        "texcoord_out_of_range.obj",
+        "texcoord_out_of_range.obj:5: face 0 refers to texture coordinate 2",
+    ),
+    // PLY
+    ("empty.ply", "empty.ply:1: not a PLY file"),
+    ("not_ply.ply", "not_ply.ply:1: not a PLY file"),
+    (
+        "unknown_format.ply",
+        "unknown_format.ply:2: unknown PLY format 'binary_middle_endian'",
+    ),
+    (
+        "truncated_header.ply",
+        "truncated_header.ply:5: end of file inside the header",
+    ),
+    (
+        "unknown_keyword.ply",
+        "unknown_keyword.ply:3: unknown header keyword 'elemnt'",
+    ),
+    (
+        "bad_property_type.ply",
+        "bad_property_type.ply:5: unknown property type 'real'",
+    ),
+    (
+        "no_vertex_element.ply",
+        "no_vertex_element.ply:5: header declares no 'vertex' element",
+    ),
+    (
+        "missing_z.ply",
+        "missing_z.ply:3: element 'vertex' has no scalar 'z' property",
+    ),
+    (
+        "bad_number.ply",
+        "bad_number.ply:12: element 'vertex' record 2: expected a number",
+    ),
+    (
+        "index_out_of_range.ply",
+        "index_out_of_range.ply:13: element 'face' record 0: face refers to vertex 3",
+    ),
+    (
+        "two_vertex_face.ply",
+        "two_vertex_face.ply:13: element 'face' record 0: face has 2",
+    ),
+    (
+        "negative_list_length.ply",
+        "negative_list_length.ply:13: element 'face' record 0",
+    ),
+    (
+        "truncated_binary.ply",
+        "truncated_binary.ply:0: element 'face' record 1: unexpected end of data",
+    ),
+    (
+        "truncated_vertices_binary.ply",
+        "truncated_vertices_binary.ply:0: element 'vertex' record 1: unexpected end of data",
+    ),
+    (
+        "nan_binary.ply",
+        "nan_binary.ply:0: element 'vertex' record 1: non-finite coordinate",
+    ),
+    (
+        "index_out_of_range_binary.ply",
+        "element 'face' record 0: face refers to vertex 4000000000",
+    ),
+    (
+        "absurd_count.ply",
+        "absurd_count.ply:3: 99999999999 vertices exceed",
+    ),
+    (
+        "huge_count.ply",
+        "huge_count.ply:0: element 'vertex' record 4: unexpected end of data",
+    ),
+    ("zero_faces.ply", "zero_faces.ply: mesh is empty: no faces"),
+    // STL
+    ("empty.stl", "empty.stl:0: not an STL file: 0 bytes"),
+    ("garbage.stl", "garbage.stl:0: not ascii STL"),
+    (
+        "truncated_binary.stl",
+        "announces 2 facets (184 bytes) but the file has 174 bytes",
+    ),
+    (
+        "truncated_binary_solid.stl",
+        "announces 2 facets (184 bytes) but the file has 183 bytes",
+    ),
+    (
+        "nan_binary.stl",
+        "nan_binary.stl:0: facet 1: corner 1 has a non-finite coordinate",
+    ),
+    ("zero_facets.stl", "zero_facets.stl: mesh is empty"),
+    (
+        "ascii_bad_number.stl",
+        "ascii_bad_number.stl:12: expected a coordinate, found 'O'",
+    ),
+    (
+        "ascii_nan.stl",
+        "ascii_nan.stl:5: expected a coordinate, found the non-finite value",
+    ),
+    ("ascii_truncated.stl", "ascii_truncated.stl:12: end of file"),
+    (
+        "ascii_two_vertices.stl",
+        "ascii_two_vertices.stl:13: facet 1 has 2 vertices",
+    ),
+    (
+        "ascii_bad_keyword.stl",
+        "ascii_bad_keyword.stl:10: expected 'outer', found 'inner'",
+    ),
+    // Other
+    (
+        "unknown_extension.xyz",
+        "unknown_extension.xyz: unknown mesh file extension '.xyz'",
+    ),
+    ("no_extension", "no_extension: no file extension"),
+];
+
+#[test]
+fn malformed_corpus_gives_located_errors() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/malformed");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .expect("tests/malformed exists")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    let mut listed: Vec<String> = MALFORMED.iter().map(|(n, _)| n.to_string()).collect();
+    listed.sort();
+    assert_eq!(
+        names, listed,
+        "every corpus file needs a table entry and vice versa"
+    );
+    for (name, expected) in MALFORMED {
+        let path = dir.join(name);
+        let err = match read_mesh(&path) {
+            Ok(m) => panic!(
+                "{name}: read {} vertices, expected an error",
+                m.mesh.n_vertices()
+            ),
+            Err(e) => e.to_string(),
+        };
+        assert!(
+            err.contains(name),
+            "{name}: message does not name the file: {err}"
+        );
+        assert!(
+            err.contains(expected),
+            "{name}: expected '{expected}' in: {err}"
+        );
+    }
+}
+
+/// A small deterministic generator (Knuth's MMIX LCG), for reproducible mutations.
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self) -> u64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        self.0 >> 33
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+}
+
+/// Applies one random edit: flip a bit, overwrite with an interesting byte, insert or delete.
+fn mutate(bytes: &mut Vec<u8>, rng: &mut Lcg) {
+    const INTERESTING: &[u8] = b" \n-0123456789./#eEnaif\x00\xff";
+    let at = rng.below(bytes.len() + 1);
+    match rng.below(4) {
+        0 if at < bytes.len() => bytes[at] ^= 1 << rng.below(8),
+        1 if at < bytes.len() => bytes[at] = INTERESTING[rng.below(INTERESTING.len())],
+        2 => bytes.insert(at, INTERESTING[rng.below(INTERESTING.len())]),
+        _ if at < bytes.len() => {
+            bytes.remove(at);
+        }
+        _ => bytes.push(b'\n'),
+    }
+}
+
+/// Valid small files in every format and variant.
+fn seeds() -> Vec<(&'static str, Vec<u8>)> {
+    let (mesh, attrs) = small_mesh();
+    let obj = encode_obj(&mesh, &attrs).expect("obj");
+    let corner = Attributes {
+        corner_uvs: Some(vec![[0.25, 0.5]; 12]),
+        ..Attributes::default()
+    };
+    vec![
+        ("s.ply", encode_ply(&mesh, &attrs).expect("ply")),
+        ("c.ply", encode_ply(&mesh, &corner).expect("ply")),
+        ("s.obj", obj.into_bytes()),
+        (
+            "q.obj",
+            b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nf -4/1 -3/1 -2/1 -1/1\n".to_vec(),
+        ),
+        (
+            "s.off",
+            b"COFF 4 2 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n1 1 0 0 0 255 255\n\
+              0 1 0 9 9 9 255\n3 0 1 2\n4 0 2 3 1\n"
+                .to_vec(),
+        ),
+        (
+            "a.ply",
+            b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n\
+              property float z\nproperty list uchar int junk\nelement face 1\n\
+              property list uchar int vertex_indices\nend_header\n0 0 0 0\n1 0 0 1 5\n0 1 0 0\n\
+              3 0 1 2\n"
+                .to_vec(),
+        ),
+        ("b.ply", {
+            let mut b = b"ply\nformat binary_big_endian 1.0\nelement vertex 3\n\
+                              property double x\nproperty double y\nproperty double z\n\
+                              element face 1\nproperty list uchar ushort vertex_indices\n\
+                              end_header\n"
+                .to_vec();
+            for c in [0.0f64, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
+                b.extend_from_slice(&c.to_be_bytes());
+            }
+            b.extend_from_slice(&[3, 0, 0, 0, 1, 0, 2]);
+            b
+        }),
+        ("b.stl", binary_stl(b"solid", &cube_facets()[..4])),
+        (
+            "a.stl",
+            b"solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n\
+              vertex 0 1 0\nendloop\nendfacet\nendsolid t\n"
+                .to_vec(),
+        ),
+    ]
+}
+
+#[test]
+fn mutated_files_never_panic() {
+    let mut rng = Lcg(0x5eed);
+    let mut n_ok = 0;
+    let mut n_err = 0;
+    for (name, seed) in seeds() {
+        let path = Path::new(name);
+        assert!(parse_mesh(&seed, path).is_ok(), "seed {name} must be valid");
+        // Every truncation.
+        for len in 0..seed.len() {
+            match parse_mesh(&seed[..len], path) {
+                Ok(_) => n_ok += 1,
+                Err(_) => n_err += 1,
+            }
+        }
+        // Random edits, 1 to 8 at a time.
+        for _ in 0..1500 {
+            let mut bytes = seed.clone();
+            for _ in 0..1 + rng.below(8) {
+                mutate(&mut bytes, &mut rng);
+            }
+            match parse_mesh(&bytes, path) {
+                Ok(m) => {
+                    n_ok += 1;
+                    assert!(m
+                        .attributes
+                        .check(m.mesh.n_vertices(), m.mesh.n_faces())
+                        .is_ok());
+                }
+                Err(e) => {
+                    n_err += 1;
+                    assert!(e.to_string().contains(name), "{e}");
+                }
+            }
+        }
+    }
+    // Both outcomes occur: the mutations reach past the first check.
+    assert!(n_ok > 100 && n_err > 100, "ok {n_ok}, err {n_err}");
+}

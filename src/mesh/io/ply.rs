@@ -160,7 +160,7 @@ impl<'a> Source<'a> {
     fn fail(&self, path: &Path, el: &Element, rec: u64, f: Fail) -> MeshError {
         let what = match f {
             Fail::End => format!(
-                "unexpected end of data (the header announces {} records)",
+                "unexpected end of data; the header announces {} records",
                 el.count
             ),
             Fail::Bad(tok) => format!("expected a number, found '{tok}'"),

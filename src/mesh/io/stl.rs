@@ -193,7 +193,9 @@ impl Ascii<'_, '_> {
             Some(x) if x.is_finite() => Ok(x),
             Some(_) => {
                 let found = show(t);
-                Err(self.err(format!("non-finite {what} {found}")))
+                Err(self.err(format!(
+                    "expected {what}, found the non-finite value {found}"
+                )))
             }
             None => {
                 let found = show(t);
