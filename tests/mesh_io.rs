@@ -4,8 +4,8 @@
 mod common;
 
 use meshpatch::mesh::io::{
-    encode_obj, encode_ply, parse_mesh, read_mesh, reader_warnings, weld_by_position, write_obj,
-    write_ply,
+    encode_obj, encode_ply, parse_mesh, read_mesh, reader_warnings, weld_by_position, write_mesh,
+    write_obj, write_ply,
 };
 use meshpatch::mesh::{Attributes, LoadedMesh, MeshWarning};
 use meshpatch::TriMesh;
@@ -790,4 +790,33 @@ fn mutated_files_never_panic() {
     }
     // Both outcomes occur: the mutations reach past the first check.
     assert!(n_ok > 100 && n_err > 100, "ok {n_ok}, err {n_err}");
+}
+
+#[test]
+fn write_mesh_dispatches_by_extension() {
+    let (mesh, attrs) = small_mesh();
+    let dir = tempfile::tempdir().expect("temp dir");
+    for name in ["m.ply", "m.OBJ", "m.off"] {
+        let path = dir.path().join(name);
+        write_mesh(&path, &mesh, &attrs).expect("write");
+        let back = read_mesh(&path).expect("read back");
+        assert_eq!(back.mesh.positions(), mesh.positions(), "{name}");
+        assert_eq!(back.mesh.triangles(), mesh.triangles(), "{name}");
+        assert_eq!(back.attributes.vertex_colors, attrs.vertex_colors, "{name}");
+    }
+    let err = write_mesh(&dir.path().join("m.stl"), &mesh, &attrs).expect_err("no STL writer");
+    assert!(err.to_string().contains("m.stl"), "{err}");
+    // A failed write leaves nothing behind.
+    let bad = Attributes {
+        scalars: vec![("bad name".to_string(), vec![0.0; 5])],
+        ..Attributes::default()
+    };
+    let path = dir.path().join("bad.ply");
+    let err = write_mesh(&path, &mesh, &bad).expect_err("invalid field name");
+    assert!(err.to_string().contains("bad.ply"), "{err}");
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .expect("list")
+        .map(|e| e.expect("entry").file_name())
+        .collect();
+    assert_eq!(left.len(), 3, "{left:?}");
 }

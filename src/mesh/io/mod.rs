@@ -6,12 +6,12 @@
 //! [`parse_stl`]; each is usable on bytes without a file, the path only names the input in
 //! messages). Every parser fan-triangulates polygons, keeps vertices in file order, and returns
 //! a [`LoadedMesh`] whose warnings are the reader's own ([`MeshWarning::Reader`]) followed by
-//! [`validate`]'s. Errors name the file and the line (text formats) or the element and record
+//! [`validate`](super::validate())'s. Errors name the file and the line (text formats) or the element and record
 //! (binary formats). No parser panics or preallocates from counts the file size cannot hold.
 //!
-//! [`weld_by_position`] merges vertices repeated along UV seams. [`write_ply`] and
-//! [`write_obj`] write atomically through [`write_atomic`], which the apps reuse for every
-//! output file.
+//! [`weld_by_position`] merges vertices repeated along UV seams. [`write_mesh`] (or
+//! [`write_ply`], [`write_obj`], [`write_off`]) write atomically through [`write_atomic`], which
+//! the apps reuse for every output file.
 
 mod assemble;
 pub mod atomic;
@@ -26,7 +26,7 @@ pub mod weld;
 
 pub use atomic::write_atomic;
 pub use obj::{encode_obj, parse_obj, write_obj};
-pub use off::parse_off;
+pub use off::{encode_off, parse_off, write_off};
 pub use ply::parse_ply;
 pub use ply_write::{encode_ply, write_ply};
 pub use stl::parse_stl;
@@ -36,8 +36,7 @@ use super::{LoadedMesh, MeshWarning};
 use crate::error::MeshError;
 use std::path::Path;
 
-#[allow(unused_imports)] // Referenced by the documentation links.
-use super::validate;
+use super::{Attributes, TriMesh};
 
 /// A mesh file format meshpatch reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -84,7 +83,7 @@ impl MeshFormat {
 /// Reads the mesh file at `path`, choosing the format from its extension.
 ///
 /// Returns the mesh, its attributes (colours, UVs, scalar fields) and the warnings: the reader's
-/// own ([`MeshWarning::Reader`], e.g. polygons triangulated) followed by [`validate`]'s.
+/// own ([`MeshWarning::Reader`], e.g. polygons triangulated) followed by [`validate`](super::validate())'s.
 /// Errors: [`MeshError::Unsupported`] for an unknown extension, [`MeshError::Io`] when the file
 /// cannot be read, [`MeshError::Parse`] naming the line or element for bad syntax, and mesh
 /// errors wrapped in [`MeshError::InFile`]. Cost: one read of the file, then O(file size) parsing
@@ -123,4 +122,21 @@ pub fn reader_warnings(loaded: &LoadedMesh) -> impl Iterator<Item = &str> {
         MeshWarning::Reader(s) => Some(s.as_str()),
         _ => None,
     })
+}
+
+/// Writes `mesh` and `attrs` to `path` in the format named by its extension: PLY (everything:
+/// colours, UVs, scalar fields, corner UVs), OBJ (colours and UVs) or OFF (colours). Atomic.
+///
+/// Errors: [`MeshError::Unsupported`] for `.stl` or an unknown extension, otherwise those of
+/// [`write_ply`], [`write_obj`] and [`write_off`]. Cost: O(#V + #F).
+pub fn write_mesh(path: &Path, mesh: &TriMesh, attrs: &Attributes) -> Result<(), MeshError> {
+    match MeshFormat::from_path(path)? {
+        MeshFormat::Ply => write_ply(path, mesh, attrs),
+        MeshFormat::Obj => write_obj(path, mesh, attrs),
+        MeshFormat::Off => write_off(path, mesh, attrs),
+        MeshFormat::Stl => Err(MeshError::Unsupported {
+            path: path.to_path_buf(),
+            message: "writing STL is not supported (use .ply, .obj or .off)".to_string(),
+        }),
+    }
 }

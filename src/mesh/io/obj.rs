@@ -36,7 +36,7 @@ const NO_VT: u32 = u32::MAX;
 ///
 /// Returns the mesh with one vertex per `v` line in file order, per-vertex colours when every
 /// `v` line has valid ones, per-corner UVs (3·#F) when every face has texture indices, and the
-/// warnings (polygons triangulated, skipped statements, then [`crate::mesh::validate`]'s).
+/// warnings (polygons triangulated, skipped statements, then [`crate::mesh::validate()`]'s).
 /// Errors ([`MeshError::Parse`] with the line): bad number, non-finite coordinate, a face with
 /// fewer than 3 corners, index 0 or out of range (positive or negative), a repeated vertex in a
 /// face, a face mixing corners with and without texture indices.
@@ -60,6 +60,8 @@ struct ObjReader<'p> {
     path: &'p Path,
     raw: RawMesh,
     colors: Vec<[f64; 3]>,
+    /// Whether any `v` line carries a colour.
+    any_color: bool,
     texcoords: Vec<[f64; 2]>,
     /// Texture index of each triangle corner, [`NO_VT`] when the face has none.
     corner_vt: Vec<u32>,
@@ -104,6 +106,7 @@ impl<'p> ObjReader<'p> {
             path,
             raw: RawMesh::default(),
             colors: Vec::new(),
+            any_color: false,
             texcoords: Vec::new(),
             corner_vt: Vec::new(),
             n_faces: 0,
@@ -177,7 +180,8 @@ impl<'p> ObjReader<'p> {
         }
         self.raw.positions.push([vals[0], vals[1], vals[2]]);
         if n >= 6 {
-            // Only colours of complete runs are kept: a vertex without one breaks the run.
+            self.any_color = true;
+            // Only a run of colours from the first vertex on can be complete.
             if self.colors.len() == index {
                 self.colors.push([vals[3], vals[4], vals[5]]);
             }
@@ -354,7 +358,7 @@ impl<'p> ObjReader<'p> {
     /// Turns the collected colours and corner texture indices into attributes and warnings.
     fn into_raw(mut self) -> Result<RawMesh, MeshError> {
         let n_v = self.raw.positions.len();
-        if !self.colors.is_empty() {
+        if self.any_color {
             let in_range = self
                 .colors
                 .iter()

@@ -9,11 +9,16 @@
 //! 0–255 or floats 0–1), `ST` texture coordinates become `vertex_uvs`. Polygons are
 //! fan-triangulated without new vertices (one reader warning counts them); face colours are
 //! ignored. The binary OFF variant and dimensions other than 3 are not supported.
+//!
+//! Write: [`encode_off`] / [`write_off`] emit `OFF` (or `COFF` with 0–255 colours) with
+//! shortest round-trip numbers; UVs and scalar fields are not written (use PLY).
 
 use super::assemble::{fan, finish, fits_u32, repeated_vertex, safe_capacity, RawMesh};
+use super::atomic::write_atomic;
 use super::text::{parse_error, parse_f64, parse_i64, show, Lexer};
 use crate::error::MeshError;
-use crate::mesh::LoadedMesh;
+use crate::mesh::{Attributes, LoadedMesh, TriMesh};
+use std::fmt::Write as _;
 use std::path::Path;
 
 /// Which optional per-vertex values the header keyword announces.
@@ -30,7 +35,7 @@ const MAX_EXTRA: usize = 9;
 /// Parses OFF data. `bytes`: the whole file; `path`: names the input in messages only.
 ///
 /// Returns the mesh with vertices in file order, colours/UVs when the header announces them,
-/// and warnings (polygons triangulated, ignored values, then [`crate::mesh::validate`]'s).
+/// and warnings (polygons triangulated, ignored values, then [`crate::mesh::validate()`]'s).
 /// Errors ([`MeshError::Parse`] with the line): unknown header, bad number, non-finite
 /// coordinate, end of file before #V vertices or #F faces, a face with fewer than 3 vertices,
 /// an index out of range, a repeated vertex within a face, counts larger than the file can hold.
@@ -434,6 +439,43 @@ fn parse_index(
     }
 }
 
+/// Encodes `mesh` as OFF text, `COFF` with integer colours 0–255 when `attrs.vertex_colors`
+/// is set (other attributes are not written). Positions use Rust's shortest round-trip
+/// formatting, so they read back bit-identically.
+///
+/// Errors: [`MeshError::Invalid`] when an attribute has the wrong length.
+/// Cost: O(#V + #F) time and output size.
+pub fn encode_off(mesh: &TriMesh, attrs: &Attributes) -> Result<String, MeshError> {
+    attrs.check(mesh.n_vertices(), mesh.n_faces())?;
+    let colors = attrs.vertex_colors.as_deref();
+    let mut out = String::with_capacity(40 * mesh.n_vertices() + 20 * mesh.n_faces());
+    // Writing to a String cannot fail.
+    let keyword = if colors.is_some() { "COFF" } else { "OFF" };
+    let _ = writeln!(out, "{keyword}\n{} {} 0", mesh.n_vertices(), mesh.n_faces());
+    for (i, p) in mesh.positions().iter().enumerate() {
+        let _ = write!(out, "{} {} {}", p[0], p[1], p[2]);
+        if let Some(c) = colors {
+            let [r, g, b] = c[i].map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8);
+            let _ = write!(out, " {r} {g} {b} 255");
+        }
+        out.push('\n');
+    }
+    for t in mesh.triangles() {
+        let _ = writeln!(out, "3 {} {} {}", t[0], t[1], t[2]);
+    }
+    Ok(out)
+}
+
+/// Writes `mesh` (and vertex colours) to `path` as OFF ([`encode_off`]), atomically
+/// ([`write_atomic`]).
+///
+/// Errors: [`MeshError::Invalid`] for attributes of the wrong length, [`MeshError::Io`] naming
+/// `path` when writing fails (no partial file remains). Cost: O(#V + #F).
+pub fn write_off(path: &Path, mesh: &TriMesh, attrs: &Attributes) -> Result<(), MeshError> {
+    let text = encode_off(mesh, attrs).map_err(|e| e.in_file(path))?;
+    write_atomic(path, text.as_bytes())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -473,6 +515,23 @@ mod tests {
             m.attributes.vertex_uvs.expect("uvs"),
             vec![[0.1, 0.2], [0.3, 0.4], [0.5, 0.6]]
         );
+    }
+
+    #[test]
+    fn writes_coff_that_reads_back() {
+        let m = parse("OFF\n3 1 0\n0 0 0\n1 0 0\n0 0.1 0.7\n3 0 1 2\n").expect("valid");
+        let attrs = Attributes {
+            vertex_colors: Some(vec![[1.0, 0.0, 0.0], [0.0, 0.2, 0.0], [0.0, 0.0, 1.0]]),
+            ..Attributes::default()
+        };
+        let text = encode_off(&m.mesh, &attrs).expect("encode");
+        assert!(
+            text.starts_with("COFF\n3 1 0\n0 0 0 255 0 0 255\n"),
+            "{text}"
+        );
+        let back = parse(&text).expect("read back");
+        assert_eq!(back.mesh.positions(), m.mesh.positions());
+        assert_eq!(back.attributes, attrs);
     }
 
     #[test]

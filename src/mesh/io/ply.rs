@@ -30,7 +30,7 @@ use std::path::Path;
 ///
 /// Returns the mesh with vertices in file order, colours, UVs and scalar fields found in the
 /// `vertex` element, corner UVs from a face `texcoord` list, and the warnings (polygons
-/// triangulated, skipped elements, then [`crate::mesh::validate`]'s).
+/// triangulated, skipped elements, then [`crate::mesh::validate()`]'s).
 /// Errors ([`MeshError::Parse`]; the header line for header problems, the data line in ascii,
 /// line 0 in binary with the element and record named): bad header, no `vertex` element or no
 /// `x`/`y`/`z`, truncated data, bad number, non-finite coordinate, bad list length, an index out

@@ -24,7 +24,7 @@ const FACET: usize = 50;
 /// Parses STL data. `bytes`: the whole file; `path`: names the input in messages only.
 ///
 /// Returns the welded mesh (vertices in first-seen order) and warnings (dropped facets,
-/// polygons triangulated, then [`crate::mesh::validate`]'s).
+/// polygons triangulated, then [`crate::mesh::validate()`]'s).
 /// Errors ([`MeshError::Parse`]; the line in ascii files, line 0 and the facet index in binary
 /// files): a size that is neither binary STL nor ascii, unexpected keywords, bad numbers,
 /// non-finite coordinates, a loop with fewer than 3 vertices, end of file inside a facet.

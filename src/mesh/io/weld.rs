@@ -47,7 +47,7 @@ impl Welder {
 /// colour, UV and scalar values; per-corner UVs are kept, so texture seams survive as UV
 /// discontinuities on a connected surface. Triangles whose corners collapse onto fewer than
 /// three distinct vertices are dropped (with their corner UVs). Warnings: the input's reader
-/// warnings, one noting the weld (and any dropped triangles), then [`crate::mesh::validate`]'s
+/// warnings, one noting the weld (and any dropped triangles), then [`crate::mesh::validate()`]'s
 /// on the welded mesh.
 ///
 /// Errors: [`MeshError::Empty`] if every triangle collapses. Cost: O(#V + #F) expected time
