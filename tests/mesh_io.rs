@@ -5,7 +5,7 @@ mod common;
 
 use meshpatch::mesh::io::{
     encode_obj, encode_ply, parse_mesh, read_mesh, reader_warnings, weld_by_position, write_mesh,
-    write_obj, write_ply,
+    write_obj, write_ply, MeshFormat,
 };
 use meshpatch::mesh::{Attributes, LoadedMesh, MeshWarning};
 use meshpatch::TriMesh;
@@ -23,24 +23,20 @@ fn parse(name: &str, text: &str) -> LoadedMesh {
     parse_mesh(text.as_bytes(), Path::new(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
-#[test]
-fn tosca_meshes_have_documented_counts() {
-    for (rel, n) in [
-        ("tosca/cat0.off", 27_894),
-        ("tosca/cat7.off", 27_894),
-        ("tosca/dog0.off", 25_290),
-        ("tosca/dog10.off", 25_290),
-        ("tosca/horse0.off", 19_248),
-        ("tosca/horse6.off", 19_248),
-    ] {
-        let Some(m) = load(rel) else { return };
-        assert_eq!(m.mesh.n_vertices(), n, "{rel}");
-    }
-}
-
-#[test]
-fn cgal_meshes_read_with_expected_warnings() {
-    for (rel, n) in [
+/// The documented vertex count of a shared mesh file, by its path under `../shared/data`.
+fn documented_vertices(rel: &str) -> Option<usize> {
+    let table = [
+        ("tosca/cat", 27_894),
+        ("tosca/dog", 25_290),
+        ("tosca/horse", 19_248),
+        ("ict_face/", 26_719),
+        ("spot/spot_triangulated.obj", 2_930),
+        ("face/LeePerrySmith.obj", 9_279),
+        ("face/canonical_face_model.obj", 468),
+        (
+            "middlebury/templeSparseRing/templeSR_visualhull.ply",
+            71_778,
+        ),
         ("meshes/elephant.off", 2_775),
         ("meshes/camel.off", 9_770),
         ("meshes/armadillo.off", 26_002),
@@ -48,10 +44,51 @@ fn cgal_meshes_read_with_expected_warnings() {
         ("meshes/homer.off", 4_930),
         ("meshes/fandisk.off", 6_475),
         ("meshes/knot1.off", 3_200),
-    ] {
-        let Some(m) = load(rel) else { return };
+        ("meshes/blobby_3cc.off", 1_820),
+        ("meshes/degtri_sliding.off", 8),
+        ("meshes/cube_poly.off", 8),
+    ];
+    table
+        .iter()
+        .find(|(prefix, _)| rel.starts_with(prefix))
+        .map(|&(_, n)| n)
+}
+
+/// Mesh files under `dir`, recursively, as paths relative to `root`.
+fn mesh_files(root: &Path, dir: &Path, out: &mut Vec<String>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let path = e.path();
+        if path.is_dir() {
+            mesh_files(root, &path, out);
+        } else if MeshFormat::from_path(&path).is_ok() {
+            let rel = path.strip_prefix(root).expect("under root");
+            out.push(rel.to_string_lossy().replace('\\', "/"));
+        }
+    }
+}
+
+#[test]
+fn every_shared_mesh_reads_with_documented_counts() {
+    let Some(root) = common::shared("") else {
+        return;
+    };
+    let mut files = Vec::new();
+    mesh_files(&root, &root, &mut files);
+    files.sort();
+    // 11 cats, 9 dogs, 8 horses, 6 ICT faces, 10 CGAL meshes, spot, 2 faces, the temple.
+    assert_eq!(files.len(), 11 + 9 + 8 + 6 + 10 + 1 + 2 + 1, "{files:?}");
+    for rel in &files {
+        let m = load(rel).expect("listed files exist");
+        let n = documented_vertices(rel).unwrap_or_else(|| panic!("no documented count: {rel}"));
         assert_eq!(m.mesh.n_vertices(), n, "{rel}");
     }
+}
+
+#[test]
+fn small_cgal_meshes_give_expected_warnings() {
     let Some(m) = load("meshes/blobby_3cc.off") else {
         return;
     };
