@@ -1,13 +1,14 @@
-//! Mesh readers and writers: OBJ, OFF, PLY and STL in, PLY and OBJ out (paper §1.4: the input
-//! is a triangle mesh K with vertex positions S; §4 needs its texture coordinates and colours).
+//! Mesh readers and writers: OBJ, OFF, PLY and STL in; PLY, OBJ and OFF out (paper §1.4: the
+//! input is a triangle mesh K with vertex positions S; §4 needs its texture coordinates).
 //!
 //! [`read_mesh`] picks the format from the file extension, reads the file once into memory and
 //! hands the bytes to the format's parser ([`parse_off`], [`parse_obj`], [`parse_ply`],
 //! [`parse_stl`]; each is usable on bytes without a file, the path only names the input in
 //! messages). Every parser fan-triangulates polygons, keeps vertices in file order, and returns
 //! a [`LoadedMesh`] whose warnings are the reader's own ([`MeshWarning::Reader`]) followed by
-//! [`validate`](super::validate())'s. Errors name the file and the line (text formats) or the element and record
-//! (binary formats). No parser panics or preallocates from counts the file size cannot hold.
+//! [`validate`](super::validate())'s. Errors name the file and the line (text formats) or the
+//! element and record (binary formats). No parser panics or preallocates from counts the file
+//! size cannot hold.
 //!
 //! [`weld_by_position`] merges vertices repeated along UV seams. [`write_mesh`] (or
 //! [`write_ply`], [`write_obj`], [`write_off`]) write atomically through [`write_atomic`], which
@@ -32,11 +33,9 @@ pub use ply_write::{encode_ply, write_ply};
 pub use stl::parse_stl;
 pub use weld::weld_by_position;
 
-use super::{LoadedMesh, MeshWarning};
+use super::{Attributes, LoadedMesh, MeshWarning, TriMesh};
 use crate::error::MeshError;
 use std::path::Path;
-
-use super::{Attributes, TriMesh};
 
 /// A mesh file format meshpatch reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -38,7 +38,7 @@ const MAX_EXTRA: usize = 9;
 /// and warnings (polygons triangulated, ignored values, then [`crate::mesh::validate()`]'s).
 /// Errors ([`MeshError::Parse`] with the line): unknown header, bad number, non-finite
 /// coordinate, end of file before #V vertices or #F faces, a face with fewer than 3 vertices,
-/// an index out of range, a repeated vertex within a face, counts larger than the file can hold.
+/// an index out of range, a repeated vertex within a face, counts of 2^32 or more.
 /// Cost: O(bytes.len()) plus [`crate::TriMesh::new`]; memory never exceeds what the data holds.
 pub fn parse_off(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
     let raw = read_off(bytes, path)?;
@@ -51,22 +51,22 @@ fn read_off(bytes: &[u8], path: &Path) -> Result<RawMesh, MeshError> {
     let first = lx
         .next()
         .ok_or_else(|| parse_error(path, lx.line(), "empty file: no OFF header"))?;
-    let (header, first_count) = match parse_i64(first) {
-        Some(_) => (Header::default(), Some(first)),
-        None => (parse_keyword(first, lx.line(), path)?, None),
+    // The keyword is optional: a file may start with the counts.
+    let mut pending = parse_i64(first).map(|_| first);
+    let header = match pending {
+        Some(_) => Header::default(),
+        None => parse_keyword(first, lx.line(), path)?,
     };
-    if first_count.is_none() {
-        if let Some(tok) = lx.next_on_line() {
-            if tok.eq_ignore_ascii_case(b"BINARY") {
-                return Err(MeshError::Unsupported {
-                    path: path.to_path_buf(),
-                    message: "binary OFF is not supported".to_string(),
-                });
-            }
-            return read_body(lx, Some(tok), header, path);
+    if pending.is_none() {
+        pending = lx.next_on_line();
+        if pending.is_some_and(|t| t.eq_ignore_ascii_case(b"BINARY")) {
+            return Err(MeshError::Unsupported {
+                path: path.to_path_buf(),
+                message: "binary OFF is not supported".to_string(),
+            });
         }
     }
-    read_body(lx, first_count, header, path)
+    read_body(lx, pending, header, path)
 }
 
 /// Parses the header keyword `[ST][C][N]OFF`.
