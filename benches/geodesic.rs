@@ -15,31 +15,9 @@ use std::time::Instant;
 
 const RUNS: usize = 31;
 
-/// Minimal OFF reader for the shared meshes (positions and triangles only).
-/// It will be replaced by `meshpatch::mesh::io::read_mesh` at merge.
+/// Reads a shared mesh with the project's reader, `None` when it cannot be read.
 fn load_off(path: &Path) -> Option<TriMesh> {
-    let text = std::fs::read_to_string(path).ok()?;
-    let mut tokens = text
-        .lines()
-        .map(|l| l.split('#').next().unwrap_or(""))
-        .flat_map(str::split_whitespace);
-    if tokens.next()? != "OFF" {
-        return None;
-    }
-    let mut num = || tokens.next()?.parse::<f64>().ok();
-    let (nv, nf, _) = (num()? as usize, num()? as usize, num()?);
-    let mut p = Vec::with_capacity(nv);
-    for _ in 0..nv {
-        p.push([num()?, num()?, num()?]);
-    }
-    let mut t = Vec::with_capacity(nf);
-    for _ in 0..nf {
-        if num()? as usize != 3 {
-            return None;
-        }
-        t.push([num()? as u32, num()? as u32, num()? as u32]);
-    }
-    TriMesh::new(p, t).ok()
+    meshpatch::mesh::io::read_mesh(path).ok().map(|l| l.mesh)
 }
 
 fn write_off(mesh: &TriMesh, path: &Path) -> std::io::Result<()> {

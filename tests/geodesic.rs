@@ -12,70 +12,11 @@ use meshpatch::shapes::{grid_plane, icosphere};
 use meshpatch::TriMesh;
 use std::path::Path;
 
-/// Minimal OFF/OBJ reader for the shared test meshes (positions and triangles only).
-/// It will be replaced by `meshpatch::mesh::io::read_mesh` at merge.
+/// Reads a shared test mesh with the project's reader.
 fn load(path: &Path) -> TriMesh {
-    let text = std::fs::read_to_string(path).expect("readable mesh file");
-    let (p, t) = if path.extension().is_some_and(|e| e == "obj") {
-        parse_obj(&text)
-    } else {
-        parse_off(&text)
-    };
-    TriMesh::new(p, t).expect("valid mesh")
-}
-
-fn parse_off(text: &str) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
-    let mut tokens = text
-        .lines()
-        .map(|l| l.split('#').next().unwrap_or(""))
-        .flat_map(str::split_whitespace);
-    assert_eq!(tokens.next(), Some("OFF"));
-    let mut num = || {
-        tokens
-            .next()
-            .expect("token")
-            .parse::<f64>()
-            .expect("number")
-    };
-    let (nv, nf, _) = (num() as usize, num() as usize, num());
-    let p = (0..nv).map(|_| [num(), num(), num()]).collect();
-    let t = (0..nf)
-        .map(|_| {
-            assert_eq!(num() as usize, 3, "triangle faces only");
-            [num() as u32, num() as u32, num() as u32]
-        })
-        .collect();
-    (p, t)
-}
-
-fn parse_obj(text: &str) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
-    let (mut p, mut t) = (Vec::new(), Vec::new());
-    for line in text.lines() {
-        let mut it = line.split_whitespace();
-        match it.next() {
-            Some("v") => {
-                let c: Vec<f64> = it.take(3).map(|s| s.parse().expect("coordinate")).collect();
-                p.push([c[0], c[1], c[2]]);
-            }
-            Some("f") => {
-                let idx: Vec<u32> = it
-                    .map(|s| {
-                        s.split('/')
-                            .next()
-                            .unwrap_or("")
-                            .parse::<u32>()
-                            .expect("index")
-                            - 1
-                    })
-                    .collect();
-                for k in 1..idx.len() - 1 {
-                    t.push([idx[0], idx[k], idx[k + 1]]);
-                }
-            }
-            _ => {}
-        }
-    }
-    (p, t)
+    meshpatch::mesh::io::read_mesh(path)
+        .expect("shared mesh reads")
+        .mesh
 }
 
 fn read_reference(path: &Path) -> Vec<f64> {

@@ -406,52 +406,11 @@ fn shared_symmetry_files_are_involutions() {
 }
 
 // ---------------------------------------------------------------- real meshes
-// TEMPORARY (development check): `load_positions_and_faces` is a throwaway OFF/OBJ reader
-// because the mesh readers are not on this branch. At merge, replace it with
-// `meshpatch::mesh::io::read_mesh(path)?.mesh`.
-
+/// Reads a shared mesh with the project's reader.
 fn load_positions_and_faces(path: &Path) -> TriMesh {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut positions = Vec::new();
-    let mut triangles = Vec::new();
-    let is_off = path.extension().is_some_and(|e| e == "off");
-    if is_off {
-        let mut tokens = text
-            .lines()
-            .map(|l| l.split('#').next().unwrap_or(""))
-            .flat_map(str::split_whitespace)
-            .skip(1);
-        let mut next = || tokens.next().unwrap();
-        let (nv, nf): (usize, usize) = (next().parse().unwrap(), next().parse().unwrap());
-        next();
-        for _ in 0..nv {
-            positions.push([0, 1, 2].map(|_| next().parse::<f64>().unwrap()));
-        }
-        for _ in 0..nf {
-            let k: usize = next().parse().unwrap();
-            let f: Vec<u32> = (0..k).map(|_| next().parse().unwrap()).collect();
-            for i in 1..k - 1 {
-                triangles.push([f[0], f[i], f[i + 1]]);
-            }
-        }
-    } else {
-        for line in text.lines() {
-            let mut t = line.split_whitespace();
-            match t.next() {
-                Some("v") => positions.push([0, 1, 2].map(|_| t.next().unwrap().parse().unwrap())),
-                Some("f") => {
-                    let f: Vec<u32> = t
-                        .map(|c| c.split('/').next().unwrap().parse::<u32>().unwrap() - 1)
-                        .collect();
-                    for i in 1..f.len() - 1 {
-                        triangles.push([f[0], f[i], f[i + 1]]);
-                    }
-                }
-                _ => {}
-            }
-        }
-    }
-    TriMesh::new(positions, triangles).unwrap()
+    meshpatch::mesh::io::read_mesh(path)
+        .expect("shared mesh reads")
+        .mesh
 }
 
 /// Derives the map of a shared mesh automatically and returns the fraction of vertices whose

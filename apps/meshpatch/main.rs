@@ -1,2 +1,43 @@
-//! The `meshpatch` command-line tool.
-fn main() {}
+//! `meshpatch`: symmetry-aware mesh segmentation into uniform overlapping patches, and the
+//! geometric tools it stands on. A thin binary: argument parsing, progress, file I/O; every
+//! computation is a library call (see `docs/architecture.md`).
+
+mod geodesic;
+mod info;
+
+#[path = "../common/mod.rs"]
+mod common;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Symmetry-aware segmentation of triangle meshes into uniform overlapping patches.
+#[derive(Parser)]
+#[command(name = "meshpatch", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print counts, topology, area, bounding box and validation warnings of a mesh.
+    Info(info::Args),
+    /// Compute fast-marching geodesic distances from one or more source vertices.
+    Geodesic(geodesic::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Info(args) => info::run(args),
+        Command::Geodesic(args) => geodesic::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("meshpatch: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,6 +1,6 @@
 //! Triangle meshes: the [`TriMesh`] type with derived topology (paper §1.4), per-vertex and
 //! per-corner attributes carried alongside it, readers and writers ([`io`]) and validation
-//! warnings ([`validate`]).
+//! warnings ([`validate()`]).
 
 pub mod io;
 pub mod summary;
@@ -69,6 +69,6 @@ pub struct LoadedMesh {
     pub mesh: TriMesh,
     /// Colours, UVs and scalar fields found in the file.
     pub attributes: Attributes,
-    /// Reader warnings (e.g. polygons triangulated) followed by [`validate`]'s warnings.
+    /// Reader warnings (e.g. polygons triangulated) followed by [`validate()`]'s warnings.
     pub warnings: Vec<MeshWarning>,
 }

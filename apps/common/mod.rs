@@ -1,0 +1,89 @@
+//! Helpers shared by the meshpatch binaries: loading the input mesh (or the built-in default),
+//! printing warnings and `--timings`, and writing outputs atomically.
+
+#![allow(dead_code)]
+
+use anyhow::{Context, Result};
+use meshpatch::mesh::{io, LoadedMesh};
+use meshpatch::timings::Timings;
+use std::path::{Path, PathBuf};
+
+/// Resolution of the built-in default mesh (the symmetric creature).
+pub const DEFAULT_RESOLUTION: u32 = meshpatch::shapes::CREATURE_DEFAULT_RESOLUTION;
+
+/// The input mesh of a command: the file at `path`, optionally welded by position, or the
+/// built-in creature when `path` is `None` (saying so on stderr).
+pub fn load_mesh(path: Option<&Path>, weld: bool, timings: &mut Timings) -> Result<LoadedMesh> {
+    let loaded = timings.time("load", || match path {
+        Some(p) => io::read_mesh(p).map_err(anyhow::Error::from),
+        None => {
+            eprintln!("meshpatch: no mesh given, using the built-in symmetric creature");
+            Ok(builtin_mesh())
+        }
+    })?;
+    if !weld {
+        return Ok(loaded);
+    }
+    let welded = timings.time("weld", || io::weld_by_position(&loaded))?;
+    Ok(welded.0)
+}
+
+/// The built-in default input: the bilaterally symmetric creature.
+pub fn builtin_mesh() -> LoadedMesh {
+    let shape = meshpatch::shapes::creature(DEFAULT_RESOLUTION);
+    let warnings = meshpatch::mesh::validate(&shape.mesh);
+    LoadedMesh {
+        mesh: shape.mesh,
+        attributes: Default::default(),
+        warnings,
+    }
+}
+
+/// Prints each warning of `loaded` on stderr, prefixed with the input's name.
+pub fn print_warnings(name: &str, loaded: &LoadedMesh) {
+    for w in &loaded.warnings {
+        eprintln!("meshpatch: warning: {name}: {w}");
+    }
+}
+
+/// The display name of an optional input path.
+pub fn input_name(path: Option<&Path>) -> String {
+    path.map_or_else(
+        || "<built-in creature>".to_string(),
+        |p| p.display().to_string(),
+    )
+}
+
+/// Prints the `--timings` JSON line on stderr when `enabled`.
+pub fn report_timings(enabled: bool, timings: &Timings) {
+    if enabled {
+        eprintln!("{}", timings.to_json());
+    }
+}
+
+/// Writes `bytes` to `path` atomically (temp file + rename), naming the file on error.
+pub fn write_output(path: &Path, bytes: &[u8]) -> Result<()> {
+    io::write_atomic(path, bytes).with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// `path` with its extension lower-cased, for choosing an output format.
+pub fn extension(path: &Path) -> String {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase()
+}
+
+/// Default output path in the current directory.
+pub fn default_output(name: &str) -> PathBuf {
+    PathBuf::from(name)
+}
+
+/// Encodes `image` as PNG and writes it to `path` atomically.
+pub fn write_png(path: &Path, image: &image::RgbImage) -> Result<()> {
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    image
+        .write_to(&mut bytes, image::ImageFormat::Png)
+        .with_context(|| format!("cannot encode {}", path.display()))?;
+    write_output(path, bytes.get_ref())
+}

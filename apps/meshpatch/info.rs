@@ -1,0 +1,81 @@
+//! `meshpatch info`: counts, topology, area, bounding box and every validation warning.
+
+use crate::common;
+use anyhow::Result;
+use meshpatch::mesh::summarize;
+use meshpatch::timings::Timings;
+use std::path::PathBuf;
+
+/// Arguments of `meshpatch info`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Mesh file (OBJ, OFF, PLY, STL); the built-in creature when omitted.
+    mesh: Option<PathBuf>,
+    /// Merge vertices with identical positions first (OBJ files split along UV seams).
+    #[arg(long)]
+    weld: bool,
+    /// Print the summary as one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Print stage wall times as one JSON line on stderr.
+    #[arg(long)]
+    timings: bool,
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> Result<()> {
+    let mut timings = Timings::new();
+    let name = common::input_name(args.mesh.as_deref());
+    let loaded = common::load_mesh(args.mesh.as_deref(), args.weld, &mut timings)?;
+    let s = timings.time("summary", || summarize(&loaded.mesh));
+    let warnings: Vec<String> = loaded.warnings.iter().map(|w| w.to_string()).collect();
+    if args.json {
+        let mut v = serde_json::to_value(&s)?;
+        v["mesh"] = name.clone().into();
+        v["warnings"] = warnings.clone().into();
+        println!("{v}");
+    } else {
+        let genus = s
+            .genus
+            .map_or("undefined (non-manifold)".to_string(), |g| g.to_string());
+        println!("mesh: {name}");
+        println!("vertices: {}", s.vertices);
+        println!("faces: {}", s.faces);
+        println!("edges: {}", s.edges);
+        println!(
+            "boundary: {} edges in {} loops",
+            s.boundary_edges, s.boundary_loops
+        );
+        println!("components: {}", s.components);
+        println!(
+            "euler characteristic: {}, genus: {genus}",
+            s.euler_characteristic
+        );
+        println!("area: {}", s.area);
+        println!(
+            "bounding box: {:?} .. {:?} (diagonal {})",
+            s.bbox_min, s.bbox_max, s.diagonal
+        );
+        let a = &loaded.attributes;
+        println!(
+            "attributes: colours {}, vertex UVs {}, corner UVs {}",
+            yes(a.vertex_colors.is_some()),
+            yes(a.vertex_uvs.is_some()),
+            yes(a.corner_uvs.is_some())
+        );
+        println!("warnings: {}", warnings.len());
+        for w in &warnings {
+            println!("  warning: {w}");
+        }
+    }
+    common::report_timings(args.timings, &timings);
+    Ok(())
+}
+
+fn yes(b: bool) -> &'static str {
+    if b {
+        "yes"
+    } else {
+        "no"
+    }
+}
