@@ -3,7 +3,7 @@
 //! potpourri3d when a Python with it is available. Prints a Markdown table.
 //!
 //! Run with `cargo bench --bench geodesic`. Python is looked up as `$MESHPATCH_PYTHON`, then
-//! `/tmp/peers/bin/python`, then `python3`.
+//! `/tmp/peers/bin/python`, then `python3`; `MESHPATCH_BENCH_NO_PYTHON=1` skips it.
 
 use meshpatch::geodesic::{fast_marching, FmmGeometry, FmmOptions, Source, Workspace};
 use meshpatch::shapes::icosphere;
@@ -15,31 +15,9 @@ use std::time::Instant;
 
 const RUNS: usize = 31;
 
-/// Minimal OFF reader for the shared meshes (positions and triangles only).
-/// It will be replaced by `meshpatch::mesh::io::read_mesh` at merge.
+/// Reads a shared mesh with the project's reader, `None` when it cannot be read.
 fn load_off(path: &Path) -> Option<TriMesh> {
-    let text = std::fs::read_to_string(path).ok()?;
-    let mut tokens = text
-        .lines()
-        .map(|l| l.split('#').next().unwrap_or(""))
-        .flat_map(str::split_whitespace);
-    if tokens.next()? != "OFF" {
-        return None;
-    }
-    let mut num = || tokens.next()?.parse::<f64>().ok();
-    let (nv, nf, _) = (num()? as usize, num()? as usize, num()?);
-    let mut p = Vec::with_capacity(nv);
-    for _ in 0..nv {
-        p.push([num()?, num()?, num()?]);
-    }
-    let mut t = Vec::with_capacity(nf);
-    for _ in 0..nf {
-        if num()? as usize != 3 {
-            return None;
-        }
-        t.push([num()? as u32, num()? as u32, num()? as u32]);
-    }
-    TriMesh::new(p, t).ok()
+    meshpatch::mesh::io::read_mesh(path).ok().map(|l| l.mesh)
 }
 
 fn write_off(mesh: &TriMesh, path: &Path) -> std::io::Result<()> {
@@ -59,8 +37,9 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// Median wall time in ms of single-source (vertex 0) fast marching, and the distances.
-fn time_ours(mesh: &TriMesh) -> (f64, Vec<f64>) {
+/// Median and minimum wall time in ms of single-source (vertex 0) fast marching, and the
+/// distances.
+fn time_ours(mesh: &TriMesh) -> (f64, f64, Vec<f64>) {
     let geom = FmmGeometry::new(mesh);
     let mut ws = Workspace::new(mesh.n_vertices());
     let src = [Source::at(0)];
@@ -68,14 +47,15 @@ fn time_ours(mesh: &TriMesh) -> (f64, Vec<f64>) {
     for _ in 0..5 {
         let _ = fast_marching(mesh, &geom, &src, &opts, &mut ws);
     }
-    let times = (0..RUNS)
+    let times: Vec<f64> = (0..RUNS)
         .map(|_| {
             let t = Instant::now();
             let _ = fast_marching(mesh, &geom, &src, &opts, &mut ws);
             t.elapsed().as_secs_f64() * 1e3
         })
         .collect();
-    (median(times), ws.distances().to_vec())
+    let min = times.iter().cloned().fold(f64::INFINITY, f64::min);
+    (median(times), min, ws.distances().to_vec())
 }
 
 const PY_SCRIPT: &str = r#"
@@ -91,7 +71,13 @@ for _ in range(int(sys.argv[2])):
     t = time.perf_counter()
     d = solver.compute_distance([[(0, [])]])
     ts.append((time.perf_counter() - t) * 1e3)
-print(float(np.median(ts)))
+err = float('nan')
+if len(sys.argv) > 3:
+    r = np.array([float(l) for l in open(sys.argv[3]) if not l.startswith('#') and l.strip()])
+    if len(r) == len(d):
+        m = r > 0
+        err = float(np.mean(np.abs(d[m] - r[m]) / r[m]))
+print(float(np.median(ts)), float(np.min(ts)), err)
 "#;
 
 fn python() -> Option<String> {
@@ -109,14 +95,18 @@ fn python() -> Option<String> {
     })
 }
 
-/// Median ms of geometry-central's fast marching from vertex 0 on the OFF file `path`.
-fn time_gc(py: &str, path: &Path) -> Option<f64> {
-    let out = Command::new(py)
+/// Median and minimum ms of geometry-central's fast marching from vertex 0 on the OFF file
+/// `path`, and its mean relative error against `reference` (NaN without one).
+fn time_gc(py: &str, path: &Path, reference: Option<&Path>) -> Option<(f64, f64, f64)> {
+    let mut cmd = Command::new(py);
+    cmd.env("OPENBLAS_NUM_THREADS", "1")
         .args(["-c", PY_SCRIPT])
         .arg(path)
-        .arg(RUNS.to_string())
-        .output()
-        .ok()?;
+        .arg(RUNS.to_string());
+    if let Some(r) = reference {
+        cmd.arg(r);
+    }
+    let out = cmd.output().ok()?;
     if !out.status.success() {
         eprintln!(
             "potpourri3d failed: {}",
@@ -124,7 +114,9 @@ fn time_gc(py: &str, path: &Path) -> Option<f64> {
         );
         return None;
     }
-    String::from_utf8_lossy(&out.stdout).trim().parse().ok()
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut it = text.split_whitespace().map(|s| s.parse::<f64>().ok());
+    Some((it.next()??, it.next()??, it.next()??))
 }
 
 fn mean_relative_error(d: &[f64], reference: &Path) -> Option<f64> {
@@ -146,10 +138,37 @@ fn mean_relative_error(d: &[f64], reference: &Path) -> Option<f64> {
     Some(pairs.iter().map(|(a, b)| (a - b).abs() / b).sum::<f64>() / pairs.len() as f64)
 }
 
+/// Mean µs and mean frozen vertices of `count` small fronts (radius 2% of the bounding-box
+/// diagonal) from evenly spread sources, reusing one workspace: the confined fronts of §3.2.
+fn time_confined(mesh: &TriMesh, count: usize) -> (f64, f64) {
+    let geom = FmmGeometry::new(mesh);
+    let mut ws = Workspace::new(mesh.n_vertices());
+    let opts = FmmOptions {
+        max_distance: 0.02 * mesh.diagonal(),
+        ..FmmOptions::default()
+    };
+    let step = (mesh.n_vertices() / count).max(1);
+    let mut frozen = 0usize;
+    let t = Instant::now();
+    for i in 0..count {
+        let src = [Source::at(((i * step) % mesh.n_vertices()) as u32)];
+        if let Ok(stats) = fast_marching(mesh, &geom, &src, &opts, &mut ws) {
+            frozen += stats.frozen;
+        }
+    }
+    let us = t.elapsed().as_secs_f64() * 1e6 / count as f64;
+    (us, frozen as f64 / count as f64)
+}
+
 fn main() {
     let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data");
     let tmp = tempfile::tempdir().ok();
-    let py = python();
+    // MESHPATCH_BENCH_NO_PYTHON=1 times only meshpatch (for profiling).
+    let py = if std::env::var_os("MESHPATCH_BENCH_NO_PYTHON").is_some() {
+        None
+    } else {
+        python()
+    };
     if py.is_none() {
         eprintln!("no Python with potpourri3d: geometry-central column left empty");
     }
@@ -171,21 +190,30 @@ fn main() {
             cases.push(("icosphere(6, 1.0)".into(), sphere, path, None));
         }
     }
-    println!("| mesh | #V | ours median ms | geometry-central median ms | ratio | ours mean rel. error |");
-    println!("|---|---|---|---|---|---|");
+    println!("| mesh | #V | ours median ms | geometry-central median ms | ratio | ours mean rel. error | geometry-central mean rel. error | ours min ms | geometry-central min ms |");
+    println!("|---|---|---|---|---|---|---|---|---|");
     for (name, mesh, path, reference) in &cases {
-        let (ours, d) = time_ours(mesh);
-        let gc = py.as_deref().and_then(|py| time_gc(py, path));
-        let err = reference
-            .as_deref()
-            .and_then(|r| mean_relative_error(&d, r));
+        let (ours, ours_min, d) = time_ours(mesh);
+        let reference = reference.as_deref().filter(|r| r.exists());
+        let gc_all = py.as_deref().and_then(|py| time_gc(py, path, reference));
+        let (gc, gc_min) = (gc_all.map(|g| g.0), gc_all.map(|g| g.1));
+        let gc_err = gc_all.map(|g| g.2).filter(|e| e.is_finite());
+        let err = reference.and_then(|r| mean_relative_error(&d, r));
         let fmt = |x: Option<f64>, s: &str| x.map_or("–".to_string(), |x| format!("{x:.2}{s}"));
         println!(
-            "| {name} | {} | {ours:.2} | {} | {} | {} |",
+            "| {name} | {} | {ours:.2} | {} | {} | {} | {} | {ours_min:.2} | {} |",
             mesh.n_vertices(),
             fmt(gc, ""),
             fmt(gc.map(|g| g / ours), "×"),
             fmt(err.map(|e| 100.0 * e), "%"),
+            fmt(gc_err.map(|e| 100.0 * e), "%"),
+            fmt(gc_min, ""),
+        );
+    }
+    for (name, mesh, _, _) in &cases {
+        let (us, frozen) = time_confined(mesh, 2000);
+        println!(
+            "\nconfined fronts on {name}: {us:.1} µs per front, {frozen:.0} vertices frozen per front (radius 2% of the diagonal, one workspace)"
         );
     }
 }

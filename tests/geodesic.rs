@@ -12,70 +12,11 @@ use meshpatch::shapes::{grid_plane, icosphere};
 use meshpatch::TriMesh;
 use std::path::Path;
 
-/// Minimal OFF/OBJ reader for the shared test meshes (positions and triangles only).
-/// It will be replaced by `meshpatch::mesh::io::read_mesh` at merge.
+/// Reads a shared test mesh with the project's reader.
 fn load(path: &Path) -> TriMesh {
-    let text = std::fs::read_to_string(path).expect("readable mesh file");
-    let (p, t) = if path.extension().is_some_and(|e| e == "obj") {
-        parse_obj(&text)
-    } else {
-        parse_off(&text)
-    };
-    TriMesh::new(p, t).expect("valid mesh")
-}
-
-fn parse_off(text: &str) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
-    let mut tokens = text
-        .lines()
-        .map(|l| l.split('#').next().unwrap_or(""))
-        .flat_map(str::split_whitespace);
-    assert_eq!(tokens.next(), Some("OFF"));
-    let mut num = || {
-        tokens
-            .next()
-            .expect("token")
-            .parse::<f64>()
-            .expect("number")
-    };
-    let (nv, nf, _) = (num() as usize, num() as usize, num());
-    let p = (0..nv).map(|_| [num(), num(), num()]).collect();
-    let t = (0..nf)
-        .map(|_| {
-            assert_eq!(num() as usize, 3, "triangle faces only");
-            [num() as u32, num() as u32, num() as u32]
-        })
-        .collect();
-    (p, t)
-}
-
-fn parse_obj(text: &str) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
-    let (mut p, mut t) = (Vec::new(), Vec::new());
-    for line in text.lines() {
-        let mut it = line.split_whitespace();
-        match it.next() {
-            Some("v") => {
-                let c: Vec<f64> = it.take(3).map(|s| s.parse().expect("coordinate")).collect();
-                p.push([c[0], c[1], c[2]]);
-            }
-            Some("f") => {
-                let idx: Vec<u32> = it
-                    .map(|s| {
-                        s.split('/')
-                            .next()
-                            .unwrap_or("")
-                            .parse::<u32>()
-                            .expect("index")
-                            - 1
-                    })
-                    .collect();
-                for k in 1..idx.len() - 1 {
-                    t.push([idx[0], idx[k], idx[k + 1]]);
-                }
-            }
-            _ => {}
-        }
-    }
-    (p, t)
+    meshpatch::mesh::io::read_mesh(path)
+        .expect("shared mesh reads")
+        .mesh
 }
 
 fn read_reference(path: &Path) -> Vec<f64> {
@@ -175,7 +116,11 @@ fn flat_grid_gives_euclidean_distances() {
     let planar = run(&mesh, &[Source::at(src)], &with_rule(UpdateRule::Planar));
     let (max_p, mean_p) = abs_errors(planar.distances(), &exact);
     eprintln!("grid: circular max {max_c:.2e} mean {mean_c:.2e}; planar max {max_p:.2e} mean {mean_p:.2e}");
-    assert!(max_c < 1e-12, "circular max error {max_c}");
+    // Exact up to the single-precision storage of the corner frames (relative 6e-8).
+    assert!(
+        max_c < 1e-7 && mean_c < 2e-8,
+        "circular error {max_c} {mean_c}"
+    );
     assert!(mean_p > 1e-3 && max_p < 0.05, "planar {max_p} {mean_p}");
 }
 
@@ -419,7 +364,7 @@ fn disconnected_component_stays_unreached() {
         assert_eq!(ws.labels()[v] == NONE, !reached);
     }
     // Opposite corner of the first grid: distance √2.
-    assert!((ws.distances()[35] - 2f64.sqrt()).abs() < 1e-12);
+    assert!((ws.distances()[35] - 2f64.sqrt()).abs() < 1e-7);
 }
 
 #[test]
@@ -514,4 +459,67 @@ fn bad_arguments_are_errors() {
         Err(GeodesicError::GeometryMismatch { .. })
     ));
     assert!(geodesic_distances(&mesh, &[20]).is_err());
+}
+
+/// Shortest paths along mesh edges (Dijkstra), #V, `+inf` where unreachable.
+fn edge_graph_distances(mesh: &TriMesh, src: u32) -> Vec<f64> {
+    use std::cmp::Reverse;
+    use std::collections::BinaryHeap;
+    let mut d = vec![f64::INFINITY; mesh.n_vertices()];
+    let mut heap = BinaryHeap::new();
+    d[src as usize] = 0.0;
+    heap.push(Reverse((0u64, src)));
+    while let Some(Reverse((bits, v))) = heap.pop() {
+        let dv = f64::from_bits(bits);
+        if dv > d[v as usize] {
+            continue;
+        }
+        for &w in mesh.vertex_neighbors(v) {
+            let nd = dv + mesh.distance(v, w);
+            if nd < d[w as usize] {
+                d[w as usize] = nd;
+                heap.push(Reverse((nd.to_bits(), w)));
+            }
+        }
+    }
+    d
+}
+
+#[test]
+fn bounded_by_straight_lines_and_edge_paths_on_real_meshes() {
+    // Geodesics are never shorter than the straight segment, and fast marching (which keeps
+    // the edge updates) never exceeds the shortest edge path; components without the source
+    // stay unreached. Includes degenerate triangles and a 3-component mesh.
+    for rel in [
+        "meshes/degtri_sliding.off",
+        "meshes/blobby_3cc.off",
+        "meshes/elephant.off",
+        "meshes/knot1.off",
+    ] {
+        let Some(path) = common::shared(rel) else {
+            return;
+        };
+        let mesh = load(&path);
+        let d = full(&mesh, &[Source::at(0)]);
+        let graph = edge_graph_distances(&mesh, 0);
+        let comp = mesh.components();
+        let p0 = mesh.position(0);
+        let reached = d.iter().filter(|x| x.is_finite()).count();
+        eprintln!("{rel}: {} vertices, {reached} reached", mesh.n_vertices());
+        for v in 0..mesh.n_vertices() {
+            assert!(!d[v].is_nan(), "{rel}: vertex {v} is NaN");
+            assert_eq!(d[v].is_finite(), comp[v] == comp[0], "{rel}: vertex {v}");
+            if d[v].is_finite() {
+                let line = euclid(p0, mesh.position(v as u32));
+                assert!(
+                    d[v] >= line * (1.0 - 1e-6) - 1e-9,
+                    "{rel}: vertex {v} below the chord"
+                );
+                assert!(
+                    d[v] <= graph[v] * (1.0 + 1e-6) + 1e-9,
+                    "{rel}: vertex {v} above Dijkstra"
+                );
+            }
+        }
+    }
 }
