@@ -193,18 +193,15 @@ struct Fps<'a> {
     pair_marcher: Marcher<'a>,
     ws1: Workspace,
     ws2: Workspace,
-    ws_pair: Workspace,
     heap: Vec<(u64, bool, Reverse<u32>)>,
 }
 
 impl<'a> Fps<'a> {
     fn new(mesh: &'a TriMesh, geom: &'a FmmGeometry, partner: &'a [u32], o: &FpsOptions) -> Self {
         let n = mesh.n_vertices();
-        let longest = mesh
-            .edges()
-            .iter()
-            .map(|&[a, b]| mesh.distance(a, b))
-            .fold(0.0, f64::max);
+        let lengths = mesh.edges().iter().map(|&[a, b]| mesh.distance(a, b));
+        let longest = lengths.clone().fold(0.0, f64::max);
+        let mean_edge = lengths.sum::<f64>() / mesh.n_edges().max(1) as f64;
         Fps {
             partner,
             components: mesh.components(),
@@ -221,20 +218,18 @@ impl<'a> Fps<'a> {
             shared: vec![false; n],
             centres: Vec::new(),
             pair_of: Vec::new(),
-            pairwise: Pairwise::new(partner, mesh.positions()),
+            pairwise: Pairwise::new(partner, mesh.positions(), 2.0 * mean_edge),
             sampler: Marcher::new(mesh, geom),
             pair_marcher: Marcher::new(mesh, geom),
             ws1: Workspace::new(n),
             ws2: Workspace::new(n),
-            ws_pair: Workspace::new(n),
             heap: Vec::new(),
         }
     }
 
     fn compute_all_pairwise(&mut self) -> Result<(), SegmentError> {
         let base = self.base;
-        self.pairwise
-            .compute_all(self.partner, &mut self.pair_marcher, &base, &mut self.ws_pair)?;
+        self.pairwise.compute_all(&mut self.pair_marcher, &base)?;
         Ok(())
     }
 
@@ -282,6 +277,14 @@ impl<'a> Fps<'a> {
                 break;
             }
             heap.pop();
+            let (current, exact) = self.pairwise.criterion_bound(i as usize, self.dl[i as usize]);
+            if current < upper {
+                // Tightened since the heap was built: reinsert with the current key.
+                if best.map_or(true, |b| current >= b) {
+                    heap.push((current.to_bits(), exact, Reverse(i)));
+                }
+                continue;
+            }
             let Some(score) = self.score(i, best)? else {
                 continue;
             };
@@ -332,14 +335,9 @@ impl<'a> Fps<'a> {
             return Ok(None);
         }
         let base = self.base;
-        let s = self.pairwise.exact_criterion(
-            i,
-            j,
-            dl,
-            &mut self.pair_marcher,
-            &base,
-            &mut self.ws_pair,
-        )?;
+        let s = self
+            .pairwise
+            .exact_criterion(i, j, dl, &mut self.pair_marcher, &base)?;
         Ok(Some(s))
     }
 
