@@ -22,8 +22,8 @@ pub mod error;
 pub mod geodesic;
 pub mod mesh;
 pub mod render;
-pub mod shapes;
 pub mod segment;
+pub mod shapes;
 pub mod symmetry;
 pub mod timings;
 

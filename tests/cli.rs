@@ -209,3 +209,120 @@ fn geodesic_ply_output_reads_back_with_the_distance_field() {
     );
     assert!(loaded.attributes.vertex_colors.is_some());
 }
+
+#[test]
+fn segment_default_run_writes_symmetric_deterministic_outputs() {
+    let dirs = [temp_dir("seg-a"), temp_dir("seg-b")];
+    for d in &dirs {
+        let out = meshpatch(&[
+            "segment",
+            "-M",
+            "40",
+            "--seed",
+            "3",
+            "-o",
+            d.to_str().expect("utf-8"),
+        ]);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+    }
+    for file in ["patches.json", "labels.txt", "patches.ply", "preview.png"] {
+        let a = std::fs::read(dirs[0].join(file)).expect("output written");
+        let b = std::fs::read(dirs[1].join(file)).expect("output written");
+        assert!(a == b, "{file} differs between identical runs");
+    }
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dirs[0].join("patches.json")).expect("json"))
+            .expect("valid JSON");
+    let r = &json["result"];
+    let m = r["n_patches"].as_u64().expect("count");
+    assert!((40..=41).contains(&m), "{m} patches");
+    assert_eq!(r["ss_grown_percent"], 0.0);
+    assert_eq!(json["symmetry"]["source"], "built-in");
+    let patches = r["patches"].as_array().expect("patches");
+    for p in patches {
+        let pair = &patches[p["pair"].as_u64().expect("pair") as usize];
+        assert_eq!(pair["pair"], p["id"], "pairs are mutual");
+        assert!(
+            p["grown"].as_array().expect("grown").len()
+                >= p["core"].as_array().expect("core").len()
+        );
+    }
+    let labels = std::fs::read_to_string(dirs[0].join("labels.txt")).expect("labels");
+    let labels: Vec<u64> = labels.lines().map(|l| l.parse().expect("label")).collect();
+    assert_eq!(labels.len(), 8194);
+    assert!(labels.iter().all(|&l| l < m));
+    let ply = meshpatch::mesh::io::read_mesh(&dirs[0].join("patches.ply")).expect("PLY reads");
+    assert_eq!(ply.mesh.n_vertices(), 8194);
+    let png = image::open(dirs[0].join("preview.png")).expect("PNG decodes");
+    assert!(png.width() >= 600 && png.height() >= 300);
+}
+
+#[test]
+fn segment_rejects_bad_parameters_and_maps_without_output() {
+    let dir = temp_dir("seg-bad");
+    let out_dir = dir.join("out");
+    let o = out_dir.to_str().expect("utf-8");
+    let bad_map = dir.join("bad.sym.txt");
+    std::fs::write(&bad_map, "1\n0\n7\n").expect("write");
+    let cases: [(&[&str], &str); 3] = [
+        (&["segment", "--overlap", "-0.5", "-o", o], "overlap"),
+        (&["segment", "-M", "0", "-o", o], "at least 1"),
+        (
+            &["segment", "--seeds", "99999", "-o", o],
+            "seed vertex 99999",
+        ),
+    ];
+    for (args, expected) in cases {
+        let out = meshpatch(args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert!(
+            text(&out.stderr).contains(expected),
+            "{args:?}: {}",
+            text(&out.stderr)
+        );
+        assert!(!out_dir.join("patches.json").exists());
+    }
+    let Some(mesh) = common::shared("face/canonical_face_model.obj") else {
+        return;
+    };
+    let out = meshpatch(&[
+        "segment",
+        mesh.to_str().expect("utf-8"),
+        "--sym",
+        bad_map.to_str().expect("utf-8"),
+        "-o",
+        o,
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(err.contains("bad.sym.txt") && err.contains("468"), "{err}");
+    assert!(!out_dir.join("patches.json").exists());
+}
+
+#[test]
+fn segment_with_a_derived_mirror_reproduces_the_shared_map() {
+    let Some(mesh) = common::shared("face/canonical_face_model.obj") else {
+        return;
+    };
+    let Some(truth) = common::shared("face/canonical_face_model.sym.txt") else {
+        return;
+    };
+    let dir = temp_dir("seg-mirror");
+    let saved = dir.join("derived.sym.txt");
+    let out = meshpatch(&[
+        "segment",
+        mesh.to_str().expect("utf-8"),
+        "--mirror",
+        "auto",
+        "--save-sym",
+        saved.to_str().expect("utf-8"),
+        "-M",
+        "20",
+        "-o",
+        dir.join("out").to_str().expect("utf-8"),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let derived = meshpatch::symmetry::read_symmetry(&saved, false).expect("saved map reads");
+    let truth = meshpatch::symmetry::read_symmetry(&truth, false).expect("shared map reads");
+    assert_eq!(derived, truth);
+}

@@ -39,12 +39,19 @@ fn identity(n: usize) -> Vec<u32> {
 
 /// Every grown patch's mirror is exactly its paired grown patch, vertex by vertex.
 fn assert_exactly_symmetric(seg: &Segmentation, partner: &[u32]) {
-    for (sets, what) in [(&seg.patches.members, "core"), (&seg.grown.members, "grown")] {
+    for (sets, what) in [
+        (&seg.patches.members, "core"),
+        (&seg.grown.members, "grown"),
+    ] {
         for m in 0..sets.len() {
             let p = seg.patches.pair_of[m] as usize;
             let mut mirrored: Vec<u32> = sets.set(m).iter().map(|&v| partner[v as usize]).collect();
             mirrored.sort_unstable();
-            assert_eq!(mirrored, sets.set(p), "{what} patch {m} is not the mirror of {p}");
+            assert_eq!(
+                mirrored,
+                sets.set(p),
+                "{what} patch {m} is not the mirror of {p}"
+            );
         }
     }
     for (m, &c) in seg.patches.centres.iter().enumerate() {
@@ -65,7 +72,9 @@ fn load_tosca(name: &str) -> Option<(TriMesh, Vec<u32>)> {
 #[test]
 fn tosca_symmetric_segmentation_is_exact_and_uniform() {
     for name in ["cat0", "cat5", "dog2", "horse5"] {
-        let Some((mesh, partner)) = load_tosca(name) else { return };
+        let Some((mesh, partner)) = load_tosca(name) else {
+            return;
+        };
         let opts = SegmentOptions {
             n_patches: 100,
             overlap: 0.2,
@@ -79,7 +88,11 @@ fn tosca_symmetric_segmentation_is_exact_and_uniform() {
         assert!(seg.su_core < 0.04, "{name}: SU {}", seg.su_core);
         assert!(seg.su_grown < 0.04, "{name}: grown SU {}", seg.su_grown);
         assert_exactly_symmetric(&seg, &partner);
-        println!("{name}: M = {m}, SU core {:.3}%, grown {:.3}%", 100.0 * seg.su_core, 100.0 * seg.su_grown);
+        println!(
+            "{name}: M = {m}, SU core {:.3}%, grown {:.3}%",
+            100.0 * seg.su_core,
+            100.0 * seg.su_grown
+        );
     }
 }
 
@@ -130,8 +143,12 @@ fn naive_and_fast_agree_without_symmetry() {
 
 #[test]
 fn naive_and_fast_agree_on_the_canonical_face() {
-    let Some(mesh_path) = common::shared("face/canonical_face_model.obj") else { return };
-    let Some(sym_path) = common::shared("face/canonical_face_model.sym.txt") else { return };
+    let Some(mesh_path) = common::shared("face/canonical_face_model.obj") else {
+        return;
+    };
+    let Some(sym_path) = common::shared("face/canonical_face_model.sym.txt") else {
+        return;
+    };
     let mesh = read_mesh(&mesh_path).expect("face reads").mesh;
     let map = read_symmetry_for(&sym_path, false, &mesh).expect("map reads");
     assert_modes_agree(&mesh, map.as_slice(), 20, vec![], 1);
@@ -158,14 +175,20 @@ fn identity_map_reduces_to_classical_fps() {
             *x = x.min(*y);
         }
         let best = nearest.iter().cloned().fold(0.0, f64::max);
-        assert!((nearest[w[1] as usize] - best).abs() <= 1e-12 * best, "not the furthest vertex");
+        assert!(
+            (nearest[w[1] as usize] - best).abs() <= 1e-12 * best,
+            "not the furthest vertex"
+        );
     }
     // D̃_M is √2 × the geodesic distance to the nearest sample for the identity map.
     let last = *s.centres.last().expect("samples");
     let d = geodesic_distances(&mesh, &[last]).expect("fmm");
     for v in 0..mesh.n_vertices() {
         let expected = std::f64::consts::SQRT_2 * nearest[v].min(d[v]);
-        assert!((s.distance[v] - expected).abs() <= 1e-12 * expected.max(1.0), "vertex {v}");
+        assert!(
+            (s.distance[v] - expected).abs() <= 1e-12 * expected.max(1.0),
+            "vertex {v}"
+        );
     }
 }
 
@@ -187,7 +210,13 @@ fn same_seed_same_result_and_rigid_motion_same_labels() {
         .mesh
         .positions()
         .iter()
-        .map(|p| [co * p[0] - s * p[1] + 3.0, s * p[0] + co * p[1] - 1.0, p[2] + 0.5])
+        .map(|p| {
+            [
+                co * p[0] - s * p[1] + 3.0,
+                s * p[0] + co * p[1] - 1.0,
+                p[2] + 0.5,
+            ]
+        })
         .collect();
     let m2 = TriMesh::new(moved, c.mesh.triangles().to_vec()).expect("valid");
     let seeded = SegmentOptions {
@@ -208,26 +237,58 @@ fn zero_overlap_keeps_patches_and_growing_adds_vertices() {
         seeds: vec![0],
         ..SegmentOptions::default()
     };
-    let zero = segment(&c.mesh, &c.symmetry, &SegmentOptions { overlap: 0.0, ..base.clone() }, &quiet)
-        .expect("runs");
+    let zero = segment(
+        &c.mesh,
+        &c.symmetry,
+        &SegmentOptions {
+            overlap: 0.0,
+            ..base.clone()
+        },
+        &quiet,
+    )
+    .expect("runs");
     assert_eq!(zero.grown.members, zero.patches.members);
-    let half = segment(&c.mesh, &c.symmetry, &SegmentOptions { overlap: 0.5, ..base.clone() }, &quiet)
-        .expect("runs");
+    let half = segment(
+        &c.mesh,
+        &c.symmetry,
+        &SegmentOptions {
+            overlap: 0.5,
+            ..base.clone()
+        },
+        &quiet,
+    )
+    .expect("runs");
     assert!(half.grown.members.total() > half.patches.members.total());
     assert_exactly_symmetric(&half, &c.symmetry);
     // Growing by σ·D(c_m, c_n) (eq 8) brings Q_m that much closer to c_n than P_m was, up to
     // one edge of discretisation: gap(Q_m) ≈ max(0, gap(P_m) − σ·D(c_m, c_n)).
-    let longest = c.mesh.edges().iter().map(|&[a, b]| c.mesh.distance(a, b)).fold(0.0, f64::max);
-    let gd = SegmentOptions { overlap: 0.5, growing: GrowingDistance::Geodesic, ..base.clone() };
+    let longest = c
+        .mesh
+        .edges()
+        .iter()
+        .map(|&[a, b]| c.mesh.distance(a, b))
+        .fold(0.0, f64::max);
+    let gd = SegmentOptions {
+        overlap: 0.5,
+        growing: GrowingDistance::Geodesic,
+        ..base.clone()
+    };
     let gd = segment(&c.mesh, &c.symmetry, &gd, &quiet).expect("runs");
     for m in 0..gd.patches.len() {
         for &n in gd.patches.neighbors.set(m) {
             let d = geodesic_distances(&c.mesh, &[gd.patches.centres[n as usize]]).expect("fmm");
-            let gap = |set: &[u32]| set.iter().map(|&v| d[v as usize]).fold(f64::INFINITY, f64::min);
+            let gap = |set: &[u32]| {
+                set.iter()
+                    .map(|&v| d[v as usize])
+                    .fold(f64::INFINITY, f64::min)
+            };
             let centres = d[gd.patches.centres[m] as usize];
             let expected = (gap(gd.patches.members.set(m)) - 0.5 * centres).max(0.0);
             let got = gap(gd.grown.members.set(m));
-            assert!((got - expected).abs() <= longest, "patch {m} towards {n}: gap {got}, expected {expected}");
+            assert!(
+                (got - expected).abs() <= longest,
+                "patch {m} towards {n}: gap {got}, expected {expected}"
+            );
         }
     }
 }
@@ -236,27 +297,72 @@ fn zero_overlap_keeps_patches_and_growing_adds_vertices() {
 fn edge_cases() {
     let c = shapes::creature(1);
     let n = c.mesh.n_vertices();
-    let one = segment(&c.mesh, &c.symmetry, &SegmentOptions { n_patches: 1, ..Default::default() }, &quiet)
-        .expect("M = 1 runs");
+    let one = segment(
+        &c.mesh,
+        &c.symmetry,
+        &SegmentOptions {
+            n_patches: 1,
+            ..Default::default()
+        },
+        &quiet,
+    )
+    .expect("M = 1 runs");
     assert!(one.patches.len() <= 2);
     assert!(one.sampling.labels.iter().all(|&l| l != NONE));
-    let all = segment(&c.mesh, &c.symmetry, &SegmentOptions { n_patches: n + 10, ..Default::default() }, &quiet)
-        .expect("M >= #V runs");
+    let all = segment(
+        &c.mesh,
+        &c.symmetry,
+        &SegmentOptions {
+            n_patches: n + 10,
+            ..Default::default()
+        },
+        &quiet,
+    )
+    .expect("M >= #V runs");
     assert_eq!(all.patches.len(), n, "every vertex becomes a centre");
     assert!(matches!(
-        segment(&c.mesh, &c.symmetry, &SegmentOptions { overlap: -0.1, ..Default::default() }, &quiet),
+        segment(
+            &c.mesh,
+            &c.symmetry,
+            &SegmentOptions {
+                overlap: -0.1,
+                ..Default::default()
+            },
+            &quiet
+        ),
         Err(SegmentError::BadOverlap(_))
     ));
     assert!(matches!(
-        segment(&c.mesh, &c.symmetry, &SegmentOptions { n_patches: 0, ..Default::default() }, &quiet),
+        segment(
+            &c.mesh,
+            &c.symmetry,
+            &SegmentOptions {
+                n_patches: 0,
+                ..Default::default()
+            },
+            &quiet
+        ),
         Err(SegmentError::NoPatches)
     ));
     assert!(matches!(
-        segment(&c.mesh, &c.symmetry, &SegmentOptions { seeds: vec![n as u32], ..Default::default() }, &quiet),
+        segment(
+            &c.mesh,
+            &c.symmetry,
+            &SegmentOptions {
+                seeds: vec![n as u32],
+                ..Default::default()
+            },
+            &quiet
+        ),
         Err(SegmentError::SeedOutOfRange { .. })
     ));
     assert!(matches!(
-        segment(&c.mesh, &c.symmetry[1..], &SegmentOptions::default(), &quiet),
+        segment(
+            &c.mesh,
+            &c.symmetry[1..],
+            &SegmentOptions::default(),
+            &quiet
+        ),
         Err(SegmentError::SymmetryMismatch { .. })
     ));
 }
@@ -266,18 +372,38 @@ fn several_components_all_get_samples() {
     // Two spheres side by side, each its own mirror image: x ↦ −x swaps them.
     let s = shapes::icosphere(2, 1.0);
     let k = s.n_vertices() as u32;
-    let mut positions: Vec<[f64; 3]> = s.positions().iter().map(|p| [p[0] + 3.0, p[1], p[2]]).collect();
+    let mut positions: Vec<[f64; 3]> = s
+        .positions()
+        .iter()
+        .map(|p| [p[0] + 3.0, p[1], p[2]])
+        .collect();
     positions.extend(s.positions().iter().map(|p| [-(p[0] + 3.0), p[1], p[2]]));
     let mut tris = s.triangles().to_vec();
     tris.extend(s.triangles().iter().map(|t| [t[0] + k, t[2] + k, t[1] + k]));
     let mesh = TriMesh::new(positions, tris).expect("valid");
     let partner: Vec<u32> = (0..2 * k).map(|i| (i + k) % (2 * k)).collect();
-    let seg = segment(&mesh, &partner, &SegmentOptions { n_patches: 10, ..Default::default() }, &quiet)
-        .expect("runs");
+    let seg = segment(
+        &mesh,
+        &partner,
+        &SegmentOptions {
+            n_patches: 10,
+            ..Default::default()
+        },
+        &quiet,
+    )
+    .expect("runs");
     assert!(seg.sampling.labels.iter().all(|&l| l != NONE));
     assert_eq!(seg.ss_grown, 0.0);
     // Identity symmetry on the same two spheres: classical FPS must sample both.
-    let seg = segment(&mesh, &identity(mesh.n_vertices()), &SegmentOptions { n_patches: 6, ..Default::default() }, &quiet)
-        .expect("runs");
+    let seg = segment(
+        &mesh,
+        &identity(mesh.n_vertices()),
+        &SegmentOptions {
+            n_patches: 6,
+            ..Default::default()
+        },
+        &quiet,
+    )
+    .expect("runs");
     assert!(seg.sampling.labels.iter().all(|&l| l != NONE));
 }

@@ -30,10 +30,14 @@ pub fn load_mesh(path: Option<&Path>, weld: bool, timings: &mut Timings) -> Resu
 
 /// The built-in default input: the bilaterally symmetric creature.
 pub fn builtin_mesh() -> LoadedMesh {
-    let shape = meshpatch::shapes::creature(DEFAULT_RESOLUTION);
-    let warnings = meshpatch::mesh::validate(&shape.mesh);
+    loaded(meshpatch::shapes::creature(DEFAULT_RESOLUTION).mesh)
+}
+
+/// A generated mesh as if loaded: no attributes, its validation warnings.
+pub fn loaded(mesh: meshpatch::TriMesh) -> LoadedMesh {
+    let warnings = meshpatch::mesh::validate(&mesh);
     LoadedMesh {
-        mesh: shape.mesh,
+        mesh,
         attributes: Default::default(),
         warnings,
     }

@@ -4,6 +4,7 @@
 
 mod geodesic;
 mod info;
+mod segment;
 
 #[path = "../common/mod.rs"]
 mod common;
@@ -23,6 +24,8 @@ struct Cli {
 enum Command {
     /// Print counts, topology, area, bounding box and validation warnings of a mesh.
     Info(info::Args),
+    /// Segment a mesh into uniform, overlapping, symmetry-preserving patches.
+    Segment(segment::Args),
     /// Compute fast-marching geodesic distances from one or more source vertices.
     Geodesic(geodesic::Args),
 }
@@ -30,6 +33,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Segment(args) => segment::run(args),
         Command::Info(args) => info::run(args),
         Command::Geodesic(args) => geodesic::run(args),
     };

@@ -34,7 +34,12 @@ pub fn patch_colors(patches: &Patches) -> Vec<[f32; 3]> {
     for k in (0..m).filter(|&k| rep(k) == k) {
         used.fill(false);
         let p = patches.pair_of[k] as usize;
-        for &n in patches.neighbors.set(k).iter().chain(patches.neighbors.set(p)) {
+        for &n in patches
+            .neighbors
+            .set(k)
+            .iter()
+            .chain(patches.neighbors.set(p))
+        {
             let h = hue[rep(n as usize)];
             if h != usize::MAX {
                 used[h] = true;
@@ -87,7 +92,10 @@ mod tests {
             centres: vec![0, 1, 2],
             pair_of: vec![1, 0, 2],
             members: IndexSets::from_pairs(3, vec![(0, 0), (1, 1), (2, 2)]),
-            neighbors: IndexSets::from_pairs(3, vec![(0, 1), (0, 2), (1, 0), (1, 2), (2, 0), (2, 1)]),
+            neighbors: IndexSets::from_pairs(
+                3,
+                vec![(0, 1), (0, 2), (1, 0), (1, 2), (2, 0), (2, 1)],
+            ),
         };
         let c = patch_colors(&p);
         assert_eq!(c[2], PALETTE[1]);

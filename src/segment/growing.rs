@@ -179,13 +179,7 @@ pub fn grow_patches(
 /// All directed dual edges (m, n) in CSR order.
 fn dual_edges(patches: &Patches) -> Vec<(u32, u32)> {
     (0..patches.len())
-        .flat_map(|m| {
-            patches
-                .neighbors
-                .set(m)
-                .iter()
-                .map(move |&n| (m as u32, n))
-        })
+        .flat_map(|m| patches.neighbors.set(m).iter().map(move |&n| (m as u32, n)))
         .collect()
 }
 
@@ -242,7 +236,10 @@ impl Ctx<'_> {
             mask: Some(&buf.mask),
             ..self.base()
         };
-        let (cm, cn) = (self.patches.centres[m as usize], self.patches.centres[n as usize]);
+        let (cm, cn) = (
+            self.patches.centres[m as usize],
+            self.patches.centres[n as usize],
+        );
         let d = marcher.point_to_point(cm, cn, &opts, &mut buf.ws1);
         set_flags(&mut buf.mask, pm, false);
         set_flags(&mut buf.mask, pn, false);
@@ -254,13 +251,20 @@ impl Ctx<'_> {
     }
 
     /// Threshold d̃_mn (eq 8) for the dual edge (m, n).
-    fn threshold(&self, (m, n): (u32, u32), buf: &mut Buffers) -> Result<(f64, FrontStats), GeodesicError> {
+    fn threshold(
+        &self,
+        (m, n): (u32, u32),
+        buf: &mut Buffers,
+    ) -> Result<(f64, FrontStats), GeodesicError> {
         let mut marcher = Marcher::new(self.mesh, self.geom);
         let a = self.centre_distance(m, n, buf, &mut marcher)?;
         let d = if self.opts.distance == GrowingDistance::Geodesic {
             a
         } else {
-            let (pm, pn) = (self.patches.pair_of[m as usize], self.patches.pair_of[n as usize]);
+            let (pm, pn) = (
+                self.patches.pair_of[m as usize],
+                self.patches.pair_of[n as usize],
+            );
             let b = if (pm, pn) == (m, n) || (pm, pn) == (n, m) {
                 a
             } else {
@@ -330,10 +334,18 @@ impl Ctx<'_> {
         let target = self.patches.members.set(n as usize);
         if self.opts.distance == GrowingDistance::Geodesic {
             let a = buf.ws1.distances();
-            out.extend(target.iter().filter(|&&i| a[i as usize] <= cap).map(|&i| (m, i)));
+            out.extend(
+                target
+                    .iter()
+                    .filter(|&&i| a[i as usize] <= cap)
+                    .map(|&i| (m, i)),
+            );
             return Ok((out, marcher.stats));
         }
-        let (pm, pn) = (self.patches.pair_of[m as usize], self.patches.pair_of[n as usize]);
+        let (pm, pn) = (
+            self.patches.pair_of[m as usize],
+            self.patches.pair_of[n as usize],
+        );
         let mirrored = (pm, pn) != (m, n);
         if mirrored {
             self.fronts_from_patch(pm, pn, cap, true, buf, &mut marcher)?;

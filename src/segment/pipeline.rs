@@ -2,7 +2,7 @@
 //! quality measures, with per-stage timings and front counts.
 
 use super::error::SegmentError;
-use super::growing::{grow_patches, GrowOptions, Grown, GrowingDistance};
+use super::growing::{grow_patches, GrowOptions, GrowingDistance, Grown};
 use super::metrics::{segmentation_symmetry, size_uniformity};
 use super::patches::{core_patches, Patches};
 use super::symmetric_fps::{symmetric_fps, FpsMode, FpsOptions, Sampling};

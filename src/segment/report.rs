@@ -2,9 +2,9 @@
 //! self-symmetry, neighbours, core and grown members and thresholds, and the scores, timings
 //! and front counts of the run (paper §5.1 measures, §3.2–4.2 costs).
 
+use super::pairwise::PairwiseStats;
 use super::pipeline::Segmentation;
 use super::FrontStats;
-use super::pairwise::PairwiseStats;
 use serde::Serialize;
 
 /// One patch of the report.
@@ -56,8 +56,8 @@ pub struct SegmentReport {
     pub ss_core_percent: f64,
     /// SS of the grown patches, in %.
     pub ss_grown_percent: f64,
-    /// Seconds per stage.
-    pub timings: Vec<(String, f64)>,
+    /// Seconds per stage, by stage name.
+    pub timings: std::collections::BTreeMap<String, f64>,
     /// Front counts.
     pub fronts: FrontReport,
     /// The patches.
@@ -91,7 +91,7 @@ pub fn report(seg: &Segmentation) -> SegmentReport {
         su_grown_percent: 100.0 * seg.su_grown,
         ss_core_percent: 100.0 * seg.ss_core,
         ss_grown_percent: 100.0 * seg.ss_grown,
-        timings: seg.timings.stages().to_vec(),
+        timings: seg.timings.stages().iter().cloned().collect(),
         fronts: FrontReport {
             sampling: s.sampling,
             pairwise: s.pairwise,

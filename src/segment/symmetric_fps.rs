@@ -277,7 +277,9 @@ impl<'a> Fps<'a> {
                 break;
             }
             heap.pop();
-            let (current, exact) = self.pairwise.criterion_bound(i as usize, self.dl[i as usize]);
+            let (current, exact) = self
+                .pairwise
+                .criterion_bound(i as usize, self.dl[i as usize]);
             if current < upper {
                 // Tightened since the heap was built: reinsert with the current key.
                 if best.map_or(true, |b| current >= b) {
@@ -358,7 +360,11 @@ impl<'a> Fps<'a> {
         let ws2 = std::mem::take(&mut self.ws2);
         let pair = NewPair {
             a: ws1.distances(),
-            b: if s == t { ws1.distances() } else { ws2.distances() },
+            b: if s == t {
+                ws1.distances()
+            } else {
+                ws2.distances()
+            },
             self_symmetric: s == t,
             ks,
             kt,

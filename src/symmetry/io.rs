@@ -84,7 +84,11 @@ pub fn write_symmetry(path: impl AsRef<Path>, map: &SymmetryMap) -> Result<(), S
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let mut tmp = tempfile::NamedTempFile::new_in(&dir).map_err(io_err)?;
+    let mut builder = tempfile::Builder::new();
+    // Temporary files are private (0600) by default; the map is an ordinary file.
+    #[cfg(unix)]
+    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o644));
+    let mut tmp = builder.tempfile_in(&dir).map_err(io_err)?;
     tmp.write_all(text.as_bytes()).map_err(io_err)?;
     tmp.as_file().sync_all().map_err(io_err)?;
     tmp.persist(path).map_err(|e| io_err(e.error))?;

@@ -21,11 +21,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), MeshError> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".meshpatch-")
-        .suffix(".tmp")
-        .tempfile_in(dir)
-        .map_err(io_err)?;
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".meshpatch-").suffix(".tmp");
+    // Temporary files are private (0600) by default; outputs are ordinary files.
+    #[cfg(unix)]
+    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o644));
+    let mut tmp = builder.tempfile_in(dir).map_err(io_err)?;
     tmp.write_all(bytes).map_err(io_err)?;
     tmp.flush().map_err(io_err)?;
     tmp.as_file().sync_all().map_err(io_err)?;

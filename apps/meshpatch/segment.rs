@@ -1,0 +1,304 @@
+//! `meshpatch segment`: symmetry-aware segmentation into uniform overlapping patches (paper
+//! §3–§5.1), written as `patches.json`, `labels.txt`, `patches.ply` and `preview.png`.
+
+use crate::common;
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use meshpatch::mesh::{Attributes, LoadedMesh, NONE};
+use meshpatch::render::render_preview;
+use meshpatch::segment::colors::{patch_colors, vertex_colors};
+use meshpatch::segment::{
+    report, segment, FpsMode, GrowingDistance, Progress, SegmentOptions, Segmentation,
+};
+use meshpatch::symmetry::{
+    derive_auto, derive_from_plane, read_symmetry_for, write_symmetry, Axis, DeriveOptions,
+    DerivedSymmetry, Plane, SymmetryMap,
+};
+use meshpatch::timings::Timings;
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Arguments of `meshpatch segment`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Mesh file (OBJ, OFF, PLY, STL); the built-in symmetric creature when omitted.
+    mesh: Option<PathBuf>,
+    /// Symmetry map: one 0-based partner index per line (line i holds i').
+    #[arg(long, conflicts_with = "mirror")]
+    sym: Option<PathBuf>,
+    /// The symmetry file counts vertices from 1.
+    #[arg(long, requires = "sym")]
+    one_based: bool,
+    /// Derive the symmetry from a mirror plane: `x`, `y`, `z` (through the centroid) or `auto`.
+    #[arg(long)]
+    mirror: Option<String>,
+    /// Save the derived symmetry map to this file (reuse it for other poses).
+    #[arg(long, requires = "mirror")]
+    save_sym: Option<PathBuf>,
+    /// Number of patches M (the result may have M + 1: samples come in pairs).
+    #[arg(short = 'M', long = "patches", default_value_t = 100)]
+    patches: usize,
+    /// Overlap ratio σ ≥ 0: 0 keeps the Voronoi patches, 0.5 grows up to the neighbours' centres.
+    #[arg(long, default_value_t = 0.2, allow_negative_numbers = true)]
+    overlap: f64,
+    /// Keypoints that start the sampling (0-based vertices), e.g. `--seeds 12,874`; makes the
+    /// result independent of `--seed`.
+    #[arg(long, value_delimiter = ',')]
+    seeds: Vec<u32>,
+    /// Random seed for the random start and for ties.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Reference mode: full distance maps and every pairwise distance (slow).
+    #[arg(long)]
+    exact_naive: bool,
+    /// Grow with the plain geodesic distance (DPC-GD) instead of the symmetry-aware one.
+    #[arg(long)]
+    geodesic_growing: bool,
+    /// Merge vertices with identical positions first (OBJ files split along UV seams).
+    #[arg(long)]
+    weld: bool,
+    /// Output directory (created if needed).
+    #[arg(short, long, default_value = "segmentation")]
+    output: PathBuf,
+    /// Skip the preview picture.
+    #[arg(long)]
+    no_preview: bool,
+    /// Print stage wall times as one JSON line on stderr, and record them in `patches.json`
+    /// (which is otherwise byte-identical across runs with the same input and seed).
+    #[arg(long)]
+    timings: bool,
+}
+
+/// Where the symmetry came from, for the report.
+struct SymmetrySource {
+    map: SymmetryMap,
+    description: serde_json::Value,
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> Result<()> {
+    let mut timings = Timings::new();
+    let name = common::input_name(args.mesh.as_deref());
+    let builtin = args
+        .mesh
+        .is_none()
+        .then(|| meshpatch::shapes::creature(common::DEFAULT_RESOLUTION));
+    let loaded = match &builtin {
+        Some(shape) => {
+            eprintln!("meshpatch: no mesh given, using the built-in symmetric creature");
+            common::loaded(shape.mesh.clone())
+        }
+        None => common::load_mesh(args.mesh.as_deref(), args.weld, &mut timings)?,
+    };
+    common::print_warnings(&name, &loaded);
+    let symmetry = timings.time("symmetry", || symmetry(&args, &loaded, builtin.as_ref()))?;
+    let opts = SegmentOptions {
+        n_patches: args.patches,
+        overlap: args.overlap,
+        seeds: args.seeds.clone(),
+        seed: args.seed,
+        mode: if args.exact_naive {
+            FpsMode::Naive
+        } else {
+            FpsMode::Fast
+        },
+        growing: if args.geodesic_growing {
+            GrowingDistance::Geodesic
+        } else {
+            GrowingDistance::SymmetryAware
+        },
+        ..SegmentOptions::default()
+    };
+    let bar = progress_bar(args.patches.min(loaded.mesh.n_vertices()));
+    let seg = segment(&loaded.mesh, symmetry.map.as_slice(), &opts, &|p| {
+        show(&bar, p)
+    })
+    .with_context(|| format!("cannot segment {name}"))?;
+    bar.finish_and_clear();
+    for (stage, secs) in seg.timings.stages() {
+        timings.add(stage, *secs);
+    }
+    eprintln!(
+        "meshpatch: {name}: {} patches, SU {:.2}% core / {:.2}% grown, SS {:.2}% grown",
+        seg.patches.len(),
+        100.0 * seg.su_core,
+        100.0 * seg.su_grown,
+        100.0 * seg.ss_grown
+    );
+    timings.time("write", || {
+        write_outputs(&args, &name, &loaded, &symmetry, &opts, &seg)
+    })?;
+    eprintln!("meshpatch: wrote {}", args.output.display());
+    common::report_timings(args.timings, &timings);
+    Ok(())
+}
+
+fn progress_bar(samples: usize) -> ProgressBar {
+    let bar = ProgressBar::new(samples as u64);
+    let style = ProgressStyle::with_template("{msg:9} [{bar:40}] {pos}/{len} {elapsed}")
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> ");
+    bar.set_style(style);
+    bar.set_message("sampling");
+    bar
+}
+
+fn show(bar: &ProgressBar, p: Progress) {
+    match p {
+        Progress::Sampling { done, .. } => bar.set_position(done as u64),
+        Progress::Growing { done, total } => {
+            if bar.message() != "growing" {
+                bar.set_message("growing");
+                bar.set_length(total as u64);
+            }
+            bar.set_position(done as u64);
+        }
+    }
+}
+
+/// The symmetry map from `--sym`, `--mirror`, the built-in creature, or the identity.
+fn symmetry(
+    args: &Args,
+    loaded: &LoadedMesh,
+    builtin: Option<&meshpatch::shapes::SymmetricShape>,
+) -> Result<SymmetrySource> {
+    let mesh = &loaded.mesh;
+    if let Some(path) = &args.sym {
+        let map = read_symmetry_for(path, args.one_based, mesh)?;
+        return Ok(SymmetrySource {
+            description: json!({"source": "file", "file": path.display().to_string(),
+                                "self_symmetric": map.n_self_symmetric()}),
+            map,
+        });
+    }
+    if let Some(mirror) = &args.mirror {
+        let opts = DeriveOptions::default();
+        let derived = if mirror.eq_ignore_ascii_case("auto") {
+            derive_auto(mesh, &opts)
+        } else {
+            let axis: Axis = mirror.parse().map_err(anyhow::Error::msg)?;
+            derive_from_plane(mesh, &Plane::axis(axis, mesh), &opts)
+        };
+        report_mirror(mirror, &derived);
+        if let Some(path) = &args.save_sym {
+            write_symmetry(path, &derived.map)?;
+        }
+        return Ok(SymmetrySource {
+            description: json!({"source": format!("mirror {mirror}"),
+                "plane": {"normal": derived.plane.normal, "offset": derived.plane.offset},
+                "median_error": derived.median_error, "max_error": derived.max_error,
+                "unmatched": derived.n_unmatched,
+                "self_symmetric": derived.map.n_self_symmetric()}),
+            map: derived.map,
+        });
+    }
+    if let Some(shape) = builtin {
+        let map = SymmetryMap::from_vec(shape.symmetry.clone())?;
+        return Ok(SymmetrySource {
+            description: json!({"source": "built-in", "self_symmetric": map.n_self_symmetric()}),
+            map,
+        });
+    }
+    eprintln!("meshpatch: no --sym or --mirror given: segmenting without symmetry");
+    Ok(SymmetrySource {
+        map: SymmetryMap::identity(mesh.n_vertices()),
+        description: json!({"source": "none"}),
+    })
+}
+
+fn report_mirror(mirror: &str, d: &DerivedSymmetry) {
+    eprintln!(
+        "meshpatch: mirror {mirror}: plane normal {:.4?} offset {:.6}, mirror error median {:.2e} \
+         max {:.2e} of the diagonal, {} unmatched vertices",
+        d.plane.normal, d.plane.offset, d.median_error, d.max_error, d.n_unmatched
+    );
+}
+
+/// Builds every output in memory, then writes each file atomically.
+fn write_outputs(
+    args: &Args,
+    name: &str,
+    loaded: &LoadedMesh,
+    symmetry: &SymmetrySource,
+    opts: &SegmentOptions,
+    seg: &Segmentation,
+) -> Result<()> {
+    let mesh = &loaded.mesh;
+    let colors = patch_colors(&seg.patches);
+    let per_vertex = vertex_colors(&seg.sampling.labels, &colors);
+    let mut result = serde_json::to_value(report(seg))?;
+    if !args.timings {
+        if let Some(r) = result.as_object_mut() {
+            r.remove("timings");
+        }
+    }
+    let json = json!({
+        "mesh": name,
+        "vertices": mesh.n_vertices(),
+        "faces": mesh.n_faces(),
+        "parameters": {
+            "patches": opts.n_patches, "overlap": opts.overlap, "seeds": opts.seeds,
+            "seed": opts.seed, "mode": format!("{:?}", opts.mode),
+            "growing": format!("{:?}", opts.growing),
+        },
+        "symmetry": symmetry.description,
+        "result": result,
+    });
+    let mut labels = String::with_capacity(8 * mesh.n_vertices());
+    for &l in &seg.sampling.labels {
+        labels.push_str(&if l == NONE {
+            "-1".to_string()
+        } else {
+            l.to_string()
+        });
+        labels.push('\n');
+    }
+    let attrs = Attributes {
+        vertex_colors: Some(per_vertex.clone()),
+        scalars: vec![
+            (
+                "patch".into(),
+                seg.sampling
+                    .labels
+                    .iter()
+                    .map(|&l| label_value(l))
+                    .collect(),
+            ),
+            ("distance".into(), seg.sampling.distance.clone()),
+        ],
+        ..Attributes::default()
+    };
+    let ply = meshpatch::mesh::io::encode_ply(mesh, &attrs)?;
+    let preview = if args.no_preview {
+        None
+    } else {
+        Some(render_preview(
+            mesh,
+            &per_vertex,
+            &seg.patches.centres,
+            1200,
+            600,
+        )?)
+    };
+    std::fs::create_dir_all(&args.output)
+        .with_context(|| format!("cannot create {}", args.output.display()))?;
+    let out = |file: &str| -> PathBuf { args.output.join(file) };
+    common::write_output(
+        &out("patches.json"),
+        serde_json::to_string_pretty(&json)?.as_bytes(),
+    )?;
+    common::write_output(&out("labels.txt"), labels.as_bytes())?;
+    common::write_output(&out("patches.ply"), &ply)?;
+    if let Some(image) = preview {
+        common::write_png(&out("preview.png"), &image)?;
+    }
+    Ok(())
+}
+
+fn label_value(l: u32) -> f64 {
+    if l == NONE {
+        -1.0
+    } else {
+        l as f64
+    }
+}
