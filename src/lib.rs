@@ -9,6 +9,7 @@
 //! - [`geodesic`]: fast-marching geodesic distances with front controls (paper §2.2, §3.2–3.3).
 //! - [`symmetry`]: bilateral symmetry maps: load, validate, derive from a mirror plane (§1.4).
 //! - [`segment`]: symmetric FPS, patches, uniform growing and metrics (§3–§5.1).
+//! - [`poisson`]: cotangent Laplacian, face gradients, screened Poisson solver (§6).
 //! - [`render`]: pinhole cameras, z-buffer rasterization and shaded previews.
 //! - [`shapes`]: procedural meshes owned by the project (built-in defaults and test fixtures).
 //!
@@ -21,6 +22,7 @@ pub mod color;
 pub mod error;
 pub mod geodesic;
 pub mod mesh;
+pub mod poisson;
 pub mod render;
 pub mod segment;
 pub mod shapes;

@@ -1,0 +1,245 @@
+//! The screened Poisson equation on a mesh (paper §6.1–6.2, supplementary material):
+//! min_f Σ_faces A_t |∇f − g_t|² + λ Σ_vertices a_i (f_i − c_i)², i.e. (L + λM) f = Gᵀ A g + λ M c,
+//! solved by conjugate gradient with a Jacobi preconditioner, warm-started from c.
+//!
+//! Hand-written CG over the CSR matrix: the system is symmetric positive definite for λ > 0
+//! and a few hundred iterations from a good start suffice, with no factorisation to store.
+
+use super::gradient::{face_gradients, FaceGradients};
+use super::laplacian::{cotangent_laplacian, lumped_mass};
+use crate::mesh::TriMesh;
+use serde::Serialize;
+use sprs::{CsMat, TriMat};
+
+/// Stopping rule of [`conjugate_gradient`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CgOptions {
+    /// Stop when ‖b − A x‖ ≤ tolerance · ‖b‖.
+    pub tolerance: f64,
+    /// Stop after this many iterations at most.
+    pub max_iterations: usize,
+}
+
+impl Default for CgOptions {
+    fn default() -> Self {
+        CgOptions {
+            tolerance: 1e-8,
+            max_iterations: 5000,
+        }
+    }
+}
+
+/// What a solve did.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CgReport {
+    /// Iterations run.
+    pub iterations: usize,
+    /// Final ‖b − A x‖ / ‖b‖ (0 when b = 0).
+    pub relative_residual: f64,
+    /// Whether the tolerance was reached.
+    pub converged: bool,
+}
+
+/// y = A x for a CSR matrix (no allocation).
+fn mul(a: &CsMat<f64>, x: &[f64], y: &mut [f64]) {
+    let (indptr, indices, data) = (a.indptr(), a.indices(), a.data());
+    let ptr = indptr.raw_storage();
+    for (row, out) in y.iter_mut().enumerate() {
+        let mut s = 0.0;
+        for k in ptr[row]..ptr[row + 1] {
+            s += data[k] * x[indices[k]];
+        }
+        *out = s;
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Solves A x = b for symmetric positive definite `a` (n × n CSR) by Jacobi-preconditioned
+/// conjugate gradient, starting from and overwriting `x` (n). Cost O(nnz) per iteration.
+pub fn conjugate_gradient(a: &CsMat<f64>, b: &[f64], x: &mut [f64], opts: &CgOptions) -> CgReport {
+    let n = b.len();
+    let inv_diag: Vec<f64> = (0..n)
+        .map(|i| {
+            a.get(i, i)
+                .copied()
+                .filter(|d| *d > 0.0)
+                .map_or(1.0, |d| 1.0 / d)
+        })
+        .collect();
+    let norm_b = dot(b, b).sqrt();
+    if norm_b == 0.0 {
+        x.fill(0.0);
+        return CgReport {
+            iterations: 0,
+            relative_residual: 0.0,
+            converged: true,
+        };
+    }
+    let mut r = vec![0.0; n];
+    mul(a, x, &mut r);
+    for i in 0..n {
+        r[i] = b[i] - r[i];
+    }
+    let mut z: Vec<f64> = r.iter().zip(&inv_diag).map(|(r, d)| r * d).collect();
+    let mut p = z.clone();
+    let mut ap = vec![0.0; n];
+    let mut rz = dot(&r, &z);
+    let mut residual = dot(&r, &r).sqrt() / norm_b;
+    let mut it = 0;
+    while residual > opts.tolerance && it < opts.max_iterations {
+        mul(a, &p, &mut ap);
+        let pap = dot(&p, &ap);
+        if pap <= 0.0 || !pap.is_finite() {
+            break;
+        }
+        let alpha = rz / pap;
+        for i in 0..n {
+            x[i] += alpha * p[i];
+            r[i] -= alpha * ap[i];
+            z[i] = r[i] * inv_diag[i];
+        }
+        let rz_new = dot(&r, &z);
+        let beta = rz_new / rz;
+        rz = rz_new;
+        for i in 0..n {
+            p[i] = z[i] + beta * p[i];
+        }
+        residual = dot(&r, &r).sqrt() / norm_b;
+        it += 1;
+    }
+    CgReport {
+        iterations: it,
+        relative_residual: residual,
+        converged: residual <= opts.tolerance,
+    }
+}
+
+/// The operators of the screened Poisson equation of one mesh, built once.
+#[derive(Debug, Clone)]
+pub struct ScreenedPoisson {
+    laplacian: CsMat<f64>,
+    mass: Vec<f64>,
+    gradients: FaceGradients,
+}
+
+impl ScreenedPoisson {
+    /// Builds L, M and the face gradients of `mesh`. Cost O(#F log #F).
+    pub fn new(mesh: &TriMesh) -> ScreenedPoisson {
+        ScreenedPoisson {
+            laplacian: cotangent_laplacian(mesh),
+            mass: lumped_mass(mesh),
+            gradients: face_gradients(mesh),
+        }
+    }
+
+    /// The face gradient operator.
+    pub fn gradients(&self) -> &FaceGradients {
+        &self.gradients
+    }
+
+    /// The cotangent Laplacian.
+    pub fn laplacian(&self) -> &CsMat<f64> {
+        &self.laplacian
+    }
+
+    /// The system matrix L + λM.
+    pub fn system(&self, lambda: f64) -> CsMat<f64> {
+        let n = self.mass.len();
+        let mut t = TriMat::with_capacity((n, n), self.laplacian.nnz() + n);
+        for (i, row) in self.laplacian.outer_iterator().enumerate() {
+            for (j, v) in row.iter() {
+                t.add_triplet(i, j, *v);
+            }
+        }
+        for (i, m) in self.mass.iter().enumerate() {
+            t.add_triplet(i, i, lambda * m);
+        }
+        t.to_csr()
+    }
+
+    /// Right-hand side Gᵀ A g + λ M c for face gradients `g` (#F × xyz) and screening target
+    /// `c` (#V).
+    pub fn rhs(&self, g: &[[f64; 3]], c: &[f64], lambda: f64) -> Vec<f64> {
+        let mut b = self.gradients.divergence(g);
+        for ((bi, m), ci) in b.iter_mut().zip(&self.mass).zip(c) {
+            *bi += lambda * m * ci;
+        }
+        b
+    }
+}
+
+/// Solves the screened Poisson equation for one channel: returns f (#V) minimising
+/// Σ A_t |∇f − g_t|² + λ Σ a_i (f_i − c_i)², warm-started from `c`, and the solver report.
+/// `system` is `op.system(lambda)` (build it once for several channels).
+pub fn screened_poisson(
+    op: &ScreenedPoisson,
+    system: &CsMat<f64>,
+    g: &[[f64; 3]],
+    c: &[f64],
+    lambda: f64,
+    opts: &CgOptions,
+) -> (Vec<f64>, CgReport) {
+    let b = op.rhs(g, c, lambda);
+    let mut f = c.to_vec();
+    let report = conjugate_gradient(system, &b, &mut f, opts);
+    (f, report)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes::icosphere;
+
+    #[test]
+    fn recovers_a_function_from_its_gradient_and_a_rough_screen() {
+        let s = icosphere(3, 1.0);
+        let op = ScreenedPoisson::new(&s);
+        let truth: Vec<f64> = s
+            .positions()
+            .iter()
+            .map(|p| (3.0 * p[0]).sin() + p[1] * p[2])
+            .collect();
+        let g = op.gradients().gradient(&truth);
+        // Screen towards the truth shifted by a constant 0.3: L·1 = 0, so the minimiser is
+        // exactly the truth shifted by 0.3, whatever λ.
+        let c: Vec<f64> = truth.iter().map(|t| t + 0.3).collect();
+        let lambda = 1e-3;
+        let sys = op.system(lambda);
+        let zero = vec![0.0; c.len()];
+        let b = op.rhs(&g, &c, lambda);
+        let mut f = zero.clone();
+        let rep = conjugate_gradient(&sys, &b, &mut f, &CgOptions::default());
+        assert!(rep.converged && rep.iterations > 0, "{rep:?}");
+        for (fi, ti) in f.iter().zip(&truth) {
+            assert!((fi - (ti + 0.3)).abs() < 1e-6, "{fi} vs {}", ti + 0.3);
+        }
+        // Warm-started from the answer, the solve stops at once.
+        let (f2, rep2) = screened_poisson(&op, &sys, &g, &c, lambda, &CgOptions::default());
+        assert!(rep2.iterations <= 1, "{rep2:?}");
+        assert!(f2.iter().zip(&c).all(|(a, b)| (a - b).abs() < 1e-9));
+    }
+
+    #[test]
+    fn cg_solves_a_small_spd_system_exactly() {
+        let mut t = TriMat::new((3, 3));
+        for (i, j, v) in [
+            (0, 0, 4.0),
+            (0, 1, 1.0),
+            (1, 0, 1.0),
+            (1, 1, 3.0),
+            (2, 2, 2.0),
+        ] {
+            t.add_triplet(i, j, v);
+        }
+        let a: CsMat<f64> = t.to_csr();
+        let mut x = vec![0.0; 3];
+        let rep = conjugate_gradient(&a, &[1.0, 2.0, 4.0], &mut x, &CgOptions::default());
+        assert!(rep.converged && rep.iterations <= 3);
+        // Exact solution of [[4,1],[1,3]] x = [1,2]: x = (1/11, 7/11); x3 = 2.
+        assert!((x[0] - 1.0 / 11.0).abs() < 1e-12 && (x[1] - 7.0 / 11.0).abs() < 1e-12);
+        assert!((x[2] - 2.0).abs() < 1e-12);
+    }
+}
