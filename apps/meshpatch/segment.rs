@@ -5,7 +5,7 @@ use crate::common;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use meshpatch::mesh::{Attributes, LoadedMesh, NONE};
-use meshpatch::render::render_preview;
+use meshpatch::render::{render_preview_oriented, PreviewAxes};
 use meshpatch::segment::colors::{patch_colors, vertex_colors};
 use meshpatch::segment::{
     report, segment, FpsMode, GrowingDistance, Progress, SegmentOptions, Segmentation,
@@ -63,6 +63,10 @@ pub struct Args {
     /// Skip the preview picture.
     #[arg(long)]
     no_preview: bool,
+    /// World axis drawn upwards in the preview: `x`, `y`, `z`, or `auto` (perpendicular to the
+    /// symmetry, the shorter of the two remaining extents).
+    #[arg(long, default_value = "auto")]
+    up: String,
     /// Print stage wall times as one JSON line on stderr, and record them in `patches.json`
     /// (which is otherwise byte-identical across runs with the same input and seed).
     #[arg(long)]
@@ -272,12 +276,15 @@ fn write_outputs(
     let preview = if args.no_preview {
         None
     } else {
-        Some(render_preview(
+        let axes = preview_axes(&args.up, mesh, &symmetry.map)?;
+        let centres = &seg.patches.centres;
+        Some(render_preview_oriented(
             mesh,
             &per_vertex,
-            &seg.patches.centres,
+            centres,
             1200,
             600,
+            axes,
         )?)
     };
     std::fs::create_dir_all(&args.output)
@@ -301,4 +308,29 @@ fn label_value(l: u32) -> f64 {
     } else {
         l as f64
     }
+}
+
+/// The preview orientation from `--up`.
+fn preview_axes(up: &str, mesh: &meshpatch::TriMesh, map: &SymmetryMap) -> Result<PreviewAxes> {
+    let normal = map.dominant_axis(mesh.positions()).map(|k| {
+        let mut n = [0.0; 3];
+        n[k] = 1.0;
+        n
+    });
+    let guess = PreviewAxes::guess(mesh, normal);
+    if up.eq_ignore_ascii_case("auto") {
+        return Ok(guess);
+    }
+    let axis: Axis = up.parse().map_err(anyhow::Error::msg)?;
+    let up = match axis {
+        Axis::X => 0,
+        Axis::Y => 1,
+        Axis::Z => 2,
+    };
+    let forward = if guess.forward != up {
+        guess.forward
+    } else {
+        guess.up
+    };
+    Ok(PreviewAxes { up, forward })
 }

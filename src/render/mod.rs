@@ -15,5 +15,7 @@ pub mod preview;
 pub mod raster;
 
 pub use camera::Camera;
-pub use preview::{render_preview, render_shaded, ShadeOptions};
+pub use preview::{
+    render_preview, render_preview_oriented, render_shaded, PreviewAxes, ShadeOptions,
+};
 pub use raster::{render_depth, DepthBuffer};

@@ -110,26 +110,82 @@ pub fn render_preview(
     width: u32,
     height: u32,
 ) -> Result<RgbImage, MeshError> {
-    if width < 2 || height == 0 {
+    let axes = PreviewAxes { up: 1, forward: 2 };
+    render_preview_oriented(mesh, colors, markers, width, height, axes)
+}
+
+/// Which world axes (0 = x, 1 = y, 2 = z) point up and forward in a preview.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PreviewAxes {
+    /// Axis drawn upwards.
+    pub up: usize,
+    /// Axis the first view looks against (the "front").
+    pub forward: usize,
+}
+
+impl PreviewAxes {
+    /// A guess for a mesh: the lateral axis is the one closest to the mirror plane's normal
+    /// when given, else the axis of smallest extent; of the two others the shorter one is up
+    /// (animals and figures are longer than tall, or upright and then viewed along the other).
+    pub fn guess(mesh: &TriMesh, mirror_normal: Option<[f64; 3]>) -> PreviewAxes {
+        let (lo, hi) = mesh.bounding_box();
+        let extent = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
+        let by = |key: [f64; 3]| (0..3).fold(0, |b, k| if key[k] > key[b] { k } else { b });
+        let lateral = match mirror_normal {
+            Some(n) => by(n.map(f64::abs)),
+            None => by(extent.map(|e| -e)),
+        };
+        let (a, b) = ((lateral + 1) % 3, (lateral + 2) % 3);
+        if extent[a] <= extent[b] {
+            PreviewAxes { up: a, forward: b }
+        } else {
+            PreviewAxes { up: b, forward: a }
+        }
+    }
+}
+
+/// [`render_preview`] with the world axes given by `axes` instead of +y up, +z forward.
+pub fn render_preview_oriented(
+    mesh: &TriMesh,
+    colors: &[[f32; 3]],
+    markers: &[u32],
+    width: u32,
+    height: u32,
+    axes: PreviewAxes,
+) -> Result<RgbImage, MeshError> {
+    if width < 2 || height == 0 || axes.up > 2 || axes.forward > 2 || axes.up == axes.forward {
         return Err(MeshError::Invalid(format!(
-            "preview needs at least 2×1 pixels, got {width}×{height}"
+            "preview needs at least 2×1 pixels and two distinct axes, got {width}×{height}, {axes:?}"
         )));
     }
     check_inputs(mesh, colors, markers)?;
     let options = ShadeOptions::default();
     let half = width / 2;
     let (lo, hi) = mesh.bounding_box();
+    let unit = |k: usize| {
+        let mut e = [0.0; 3];
+        e[k] = 1.0;
+        e
+    };
+    let (u, f) = (unit(axes.up), unit(axes.forward));
+    let r = cross(u, f);
     let mut out = RgbImage::from_pixel(width, height, Rgb(options.background));
-    for (k, dir) in [[-0.8, -0.45, -1.0], [0.8, -0.45, 1.0]]
-        .into_iter()
-        .enumerate()
-    {
+    for (k, side) in [-1.0, 1.0].into_iter().enumerate() {
+        let dir: [f64; 3] = std::array::from_fn(|d| side * (0.8 * r[d] + 1.0 * f[d]) - 0.45 * u[d]);
         let fov = 40f64.to_radians();
-        let cam = Camera::frame_mesh(lo, hi, dir, [0.0, 1.0, 0.0], fov, 1.05, half, height)?;
+        let cam = Camera::frame_mesh(lo, hi, dir, u, fov, 1.05, half, height)?;
         let view = render_shaded(mesh, &cam, colors, markers, &options)?;
         image::imageops::replace(&mut out, &view, k as i64 * half as i64, 0);
     }
     Ok(out)
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 fn check_inputs(mesh: &TriMesh, colors: &[[f32; 3]], markers: &[u32]) -> Result<(), MeshError> {

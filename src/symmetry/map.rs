@@ -92,6 +92,22 @@ impl SymmetryMap {
             .count()
     }
 
+    /// The coordinate axis (0 = x, 1 = y, 2 = z) along which symmetric partners are most
+    /// displaced, Σ_i |p_i − p_i'| per axis over `positions` (#V): the normal of the mirror plane
+    /// for an axis-aligned symmetry. `None` for the identity map or a length mismatch. O(#V).
+    pub fn dominant_axis(&self, positions: &[[f64; 3]]) -> Option<usize> {
+        if positions.len() != self.map.len() || self.is_identity() {
+            return None;
+        }
+        let mut sum = [0.0f64; 3];
+        for (i, &j) in self.map.iter().enumerate() {
+            for (k, s) in sum.iter_mut().enumerate() {
+                *s += (positions[i][k] - positions[j as usize][k]).abs();
+            }
+        }
+        (0..3).max_by(|&a, &b| sum[a].total_cmp(&sum[b]))
+    }
+
     /// Checks that the map covers exactly the vertices of `mesh`.
     ///
     /// Errors: [`SymmetryError::LengthMismatch`] when `len() != mesh.n_vertices()`. O(1).
@@ -135,6 +151,14 @@ pub(crate) fn check(map: &[u32]) -> Result<(), SymmetryError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn dominant_axis_is_the_mirror_normal() {
+        let p = [[1.0, 5.0, 0.0], [-1.0, 5.0, 0.0], [0.0, 2.0, 3.0]];
+        let m = SymmetryMap::from_vec(vec![1, 0, 2]).expect("involution");
+        assert_eq!(m.dominant_axis(&p), Some(0));
+        assert_eq!(SymmetryMap::identity(3).dominant_axis(&p), None);
+    }
 
     #[test]
     fn identity_and_counts() {
