@@ -10,8 +10,11 @@
 //! - `plane_fit.rs`: [`fit_mirror_plane`] and [`derive_auto`], the mirror plane found from the
 //!   principal axes and refined by trimmed ICP.
 //!
+//! - `distance.rs`: [`symmetric_distance`], the symmetry-aware distance of eq 2.
+//!
 //! Errors are [`SymmetryError`] values that name the file, line and vertex.
 
+pub mod distance;
 mod eigen3;
 pub mod error;
 pub mod io;
@@ -20,6 +23,7 @@ pub mod mirror;
 pub mod plane;
 pub mod plane_fit;
 
+pub use distance::symmetric_distance;
 pub use error::SymmetryError;
 pub use io::{
     parse_symmetry, parse_symmetry_for, read_symmetry, read_symmetry_for, write_symmetry,
