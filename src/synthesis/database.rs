@@ -1,0 +1,317 @@
+//! The patch database of texture synthesis (paper §6.2): subjects in dense correspondence —
+//! meshes with identical connectivity — each with a per-vertex colour texture, read from a
+//! directory or a manifest, with their mean shape (the mesh that is segmented, §6.2 step 1).
+//!
+//! A database is a directory holding `manifest.txt` or, without one, every `.ply`, `.off` and
+//! `.obj` file in name order; or a manifest file itself. Each manifest line names a subject mesh
+//! and optionally an image (`face.obj skin.png`), paths relative to the manifest; `#` starts a
+//! comment. A subject's texture is its vertex colours or, when an image is given, the image
+//! sampled bilinearly at each vertex's UV (per-vertex UVs, or the mean of its corner UVs).
+
+use super::error::SynthError;
+use super::texture::Texture;
+use crate::mesh::io::{encode_ply, parse_mesh};
+use crate::mesh::{Attributes, LoadedMesh};
+use crate::TriMesh;
+use std::path::{Path, PathBuf};
+
+/// Subjects in dense correspondence with their textures.
+#[derive(Debug, Clone)]
+pub struct Database {
+    /// The mean shape: the first subject's connectivity with positions averaged over subjects.
+    pub mesh: TriMesh,
+    /// Subject names (file names), one per subject.
+    pub names: Vec<String>,
+    /// Texture of each subject on `mesh`'s vertices.
+    pub textures: Vec<Texture>,
+}
+
+/// One manifest entry: a mesh file and an optional texture image.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Entry {
+    /// The subject mesh.
+    pub mesh: PathBuf,
+    /// Its texture image, sampled through the mesh's UVs.
+    pub image: Option<PathBuf>,
+}
+
+/// Loads the database at `path` (a directory or a manifest, see the module doc).
+///
+/// Errors: [`SynthError::Io`] / [`SynthError::Mesh`] / [`SynthError::Image`] for unreadable
+/// files, [`SynthError::Empty`] without subjects, [`SynthError::SizeMismatch`] or
+/// [`SynthError::Connectivity`] naming the first subject whose connectivity differs from the
+/// first one's, [`SynthError::MissingTexture`] naming a subject without colours or UVs.
+/// Cost: reading the files, O(N · #V).
+pub fn load_database(path: &Path) -> Result<Database, SynthError> {
+    let entries = list_entries(path)?;
+    if entries.is_empty() {
+        return Err(SynthError::Empty(path.to_path_buf()));
+    }
+    let mut subjects = Vec::with_capacity(entries.len());
+    for e in &entries {
+        let name = subject_name(&e.mesh);
+        let bytes = std::fs::read(&e.mesh).map_err(|source| SynthError::Io {
+            path: e.mesh.clone(),
+            source,
+        })?;
+        let loaded = parse_mesh(&bytes, &e.mesh).map_err(|source| SynthError::Mesh {
+            subject: name.clone(),
+            source,
+        })?;
+        subjects.push((name, loaded, e.image.clone()));
+    }
+    let (first_name, first, _) = &subjects[0];
+    for (name, s, _) in &subjects[1..] {
+        check_connectivity(name, &s.mesh, first_name, &first.mesh)?;
+    }
+    let mut textures = Vec::with_capacity(subjects.len());
+    for (name, s, image) in &subjects {
+        textures.push(subject_texture(name, s, image.as_deref())?);
+    }
+    let mesh = mean_shape(subjects.iter().map(|s| &s.1.mesh))?;
+    Ok(Database {
+        mesh,
+        names: subjects.into_iter().map(|s| s.0).collect(),
+        textures,
+    })
+}
+
+/// The subject entries of the database at `path`. Errors: unreadable directory or manifest,
+/// malformed manifest line. Cost O(files).
+pub fn list_entries(path: &Path) -> Result<Vec<Entry>, SynthError> {
+    let io = |source| SynthError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    if path.is_dir() {
+        let manifest = path.join("manifest.txt");
+        if manifest.is_file() {
+            return read_manifest(&manifest);
+        }
+        let mut files: Vec<PathBuf> = std::fs::read_dir(path)
+            .map_err(io)?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| is_mesh_file(p))
+            .collect();
+        files.sort();
+        return Ok(files
+            .into_iter()
+            .map(|mesh| Entry { mesh, image: None })
+            .collect());
+    }
+    read_manifest(path)
+}
+
+fn is_mesh_file(p: &Path) -> bool {
+    let ext = p
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    p.is_file() && matches!(ext.as_str(), "ply" | "off" | "obj")
+}
+
+fn read_manifest(path: &Path) -> Result<Vec<Entry>, SynthError> {
+    let text = std::fs::read_to_string(path).map_err(|source| SynthError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let mut entries = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let fields: Vec<&str> = line.split_whitespace().collect();
+        if fields.len() > 2 {
+            return Err(SynthError::Manifest {
+                path: path.to_path_buf(),
+                line: i + 1,
+                message: format!(
+                    "expected `MESH [IMAGE]`, found {} fields (paths with spaces are not supported)",
+                    fields.len()
+                ),
+            });
+        }
+        entries.push(Entry {
+            mesh: dir.join(fields[0]),
+            image: fields.get(1).map(|f| dir.join(f)),
+        });
+    }
+    Ok(entries)
+}
+
+fn subject_name(path: &Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into(),
+    )
+}
+
+/// Checks that `mesh` (subject `name`) has the connectivity of `first` (subject `first_name`).
+/// Errors: [`SynthError::SizeMismatch`] or [`SynthError::Connectivity`]. Cost O(#F).
+pub fn check_connectivity(
+    name: &str,
+    mesh: &TriMesh,
+    first_name: &str,
+    first: &TriMesh,
+) -> Result<(), SynthError> {
+    let size = |what, got, expected| SynthError::SizeMismatch {
+        subject: name.to_string(),
+        first: first_name.to_string(),
+        what,
+        got,
+        expected,
+    };
+    if mesh.n_vertices() != first.n_vertices() {
+        return Err(size("vertices", mesh.n_vertices(), first.n_vertices()));
+    }
+    if mesh.n_faces() != first.n_faces() {
+        return Err(size("faces", mesh.n_faces(), first.n_faces()));
+    }
+    let pair = mesh.triangles().iter().zip(first.triangles()).enumerate();
+    if let Some((face, (got, expected))) = pair.into_iter().find(|(_, (a, b))| a != b) {
+        return Err(SynthError::Connectivity {
+            subject: name.to_string(),
+            first: first_name.to_string(),
+            face,
+            got: *got,
+            expected: *expected,
+        });
+    }
+    Ok(())
+}
+
+/// The texture of one loaded subject: its image sampled through its UVs when `image` is given,
+/// else its vertex colours. Errors: [`SynthError::MissingTexture`], [`SynthError::Image`].
+pub fn subject_texture(
+    name: &str,
+    loaded: &LoadedMesh,
+    image: Option<&Path>,
+) -> Result<Texture, SynthError> {
+    let Some(image) = image else {
+        return match &loaded.attributes.vertex_colors {
+            Some(c) => Ok(Texture::from_colors(c)),
+            None => Err(SynthError::MissingTexture(name.to_string())),
+        };
+    };
+    let uvs = vertex_uvs(&loaded.mesh, &loaded.attributes)
+        .ok_or_else(|| SynthError::MissingTexture(name.to_string()))?;
+    let img = image::open(image)
+        .map_err(|e| SynthError::Image {
+            path: image.to_path_buf(),
+            message: e.to_string(),
+        })?
+        .to_rgb32f();
+    let colors: Vec<[f32; 3]> = uvs.iter().map(|uv| sample_bilinear(&img, *uv)).collect();
+    Ok(Texture::from_colors(&colors))
+}
+
+/// Per-vertex UVs (#V): the file's vertex UVs, or the mean of each vertex's corner UVs.
+fn vertex_uvs(mesh: &TriMesh, attrs: &Attributes) -> Option<Vec<[f64; 2]>> {
+    if let Some(uv) = &attrs.vertex_uvs {
+        return Some(uv.clone());
+    }
+    let corners = attrs.corner_uvs.as_ref()?;
+    let mut sum = vec![[0.0f64; 3]; mesh.n_vertices()];
+    for (t, tri) in mesh.triangles().iter().enumerate() {
+        for k in 0..3 {
+            let uv = corners[3 * t + k];
+            let s = &mut sum[tri[k] as usize];
+            s[0] += uv[0];
+            s[1] += uv[1];
+            s[2] += 1.0;
+        }
+    }
+    Some(
+        sum.iter()
+            .map(|s| {
+                let n = s[2].max(1.0);
+                [s[0] / n, s[1] / n]
+            })
+            .collect(),
+    )
+}
+
+/// Bilinear sample of `img` at texture coordinate `uv` (v = 0 at the bottom row, as in OBJ),
+/// clamped to the image.
+fn sample_bilinear(img: &image::Rgb32FImage, uv: [f64; 2]) -> [f32; 3] {
+    let (w, h) = (img.width().max(1), img.height().max(1));
+    let x = (uv[0].clamp(0.0, 1.0) * (w - 1) as f64) as f32;
+    let y = ((1.0 - uv[1].clamp(0.0, 1.0)) * (h - 1) as f64) as f32;
+    let (x0, y0) = (x.floor() as u32, y.floor() as u32);
+    let (x1, y1) = ((x0 + 1).min(w - 1), (y0 + 1).min(h - 1));
+    let (fx, fy) = (x - x0 as f32, y - y0 as f32);
+    let px = |x, y| img.get_pixel(x, y).0;
+    let (a, b, c, d) = (px(x0, y0), px(x1, y0), px(x0, y1), px(x1, y1));
+    [0, 1, 2].map(|k| {
+        let top = a[k] * (1.0 - fx) + b[k] * fx;
+        let bottom = c[k] * (1.0 - fx) + d[k] * fx;
+        top * (1.0 - fy) + bottom * fy
+    })
+}
+
+/// The mean shape of meshes with identical connectivity (checked by the caller): positions
+/// averaged vertex by vertex, triangles of the first. Errors: [`SynthError::Empty`] for no
+/// mesh, [`SynthError::Mesh`] if the averaged mesh is rejected. Cost O(N · #V).
+pub fn mean_shape<'a>(meshes: impl Iterator<Item = &'a TriMesh>) -> Result<TriMesh, SynthError> {
+    let mut sum: Vec<[f64; 3]> = Vec::new();
+    let mut triangles = Vec::new();
+    let mut n = 0usize;
+    for m in meshes {
+        if n == 0 {
+            sum = vec![[0.0; 3]; m.n_vertices()];
+            triangles = m.triangles().to_vec();
+        }
+        for (s, p) in sum.iter_mut().zip(m.positions()) {
+            for k in 0..3 {
+                s[k] += p[k];
+            }
+        }
+        n += 1;
+    }
+    if n == 0 {
+        return Err(SynthError::Empty(PathBuf::from("<no meshes>")));
+    }
+    let positions = sum.into_iter().map(|s| s.map(|x| x / n as f64)).collect();
+    TriMesh::new(positions, triangles).map_err(|source| SynthError::Mesh {
+        subject: "<mean shape>".to_string(),
+        source,
+    })
+}
+
+/// The files of a database directory: `subject_NNN.ply` for each (mesh, texture) pair (vertex
+/// colours) and `manifest.txt` listing them, as (file name, bytes), for the caller to write.
+/// `meshes` and `textures` have one entry per subject. Errors: [`SynthError::BadParameter`]
+/// when the lengths differ, [`SynthError::Mesh`] from the PLY encoder. Cost O(N · #V).
+pub fn database_files(
+    meshes: &[&TriMesh],
+    textures: &[Texture],
+) -> Result<Vec<(String, Vec<u8>)>, SynthError> {
+    if meshes.len() != textures.len() {
+        return Err(SynthError::BadParameter(format!(
+            "{} meshes for {} textures",
+            meshes.len(),
+            textures.len()
+        )));
+    }
+    let mut files = Vec::with_capacity(meshes.len() + 1);
+    let mut manifest = String::from("# texsynth database: one subject mesh per line\n");
+    for (s, (mesh, tex)) in meshes.iter().zip(textures).enumerate() {
+        let name = format!("subject_{s:03}.ply");
+        let attrs = Attributes {
+            vertex_colors: Some(tex.to_colors()),
+            ..Attributes::default()
+        };
+        let bytes = encode_ply(mesh, &attrs).map_err(|source| SynthError::Mesh {
+            subject: name.clone(),
+            source,
+        })?;
+        manifest.push_str(&name);
+        manifest.push('\n');
+        files.push((name, bytes));
+    }
+    files.push(("manifest.txt".to_string(), manifest.into_bytes()));
+    Ok(files)
+}

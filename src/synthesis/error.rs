@@ -1,0 +1,93 @@
+//! Errors of texture synthesis (paper §6.2): bad databases, targets and parameters, each naming
+//! the subject, file or value at fault.
+
+use crate::segment::SegmentError;
+use crate::MeshError;
+use std::path::PathBuf;
+
+/// Why a database could not be loaded or a synthesis could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum SynthError {
+    /// A file or directory could not be read or listed.
+    #[error("cannot read {path}: {source}")]
+    Io {
+        /// The path.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// A subject's mesh could not be parsed.
+    #[error("subject {subject}: {source}")]
+    Mesh {
+        /// The subject's name (its file name).
+        subject: String,
+        /// The reader's error (names file and line).
+        source: MeshError,
+    },
+    /// A manifest line is malformed.
+    #[error("{path}:{line}: {message}")]
+    Manifest {
+        /// The manifest file.
+        path: PathBuf,
+        /// 1-based line number.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// The database lists no subject.
+    #[error("database {0} holds no subject mesh (.ply, .off, .obj)")]
+    Empty(PathBuf),
+    /// A subject has a different number of vertices or faces than the first subject.
+    #[error("subject {subject} has {got} {what}, but subject {first} has {expected}: the database needs identical connectivity")]
+    SizeMismatch {
+        /// The subject at fault.
+        subject: String,
+        /// The first subject, the reference.
+        first: String,
+        /// "vertices" or "faces".
+        what: &'static str,
+        /// Its count.
+        got: usize,
+        /// The reference count.
+        expected: usize,
+    },
+    /// A subject has the same counts but a different triangle list.
+    #[error("subject {subject}: triangle {face} is {got:?}, but it is {expected:?} in subject {first}: the database needs identical connectivity")]
+    Connectivity {
+        /// The subject at fault.
+        subject: String,
+        /// The first subject, the reference.
+        first: String,
+        /// 0-based triangle index.
+        face: usize,
+        /// Its vertices in this subject.
+        got: [u32; 3],
+        /// Its vertices in the reference.
+        expected: [u32; 3],
+    },
+    /// A subject has neither vertex colours nor UVs with an image.
+    #[error("subject {0} has no texture: give per-vertex colours (PLY/OFF/OBJ) or UVs and an image in the manifest")]
+    MissingTexture(String),
+    /// A texture image could not be decoded.
+    #[error("texture image {path}: {message}")]
+    Image {
+        /// The image file.
+        path: PathBuf,
+        /// The decoder's message.
+        message: String,
+    },
+    /// The target texture does not fit the database mesh.
+    #[error("the target has {got} vertices but the database meshes have {expected}")]
+    TargetSize {
+        /// Vertices of the target.
+        got: usize,
+        /// Vertices of the database.
+        expected: usize,
+    },
+    /// A parameter is out of its range.
+    #[error("{0}")]
+    BadParameter(String),
+    /// The segmentation failed (bad seeds, overlap, symmetry map…).
+    #[error(transparent)]
+    Segment(#[from] SegmentError),
+}

@@ -1,0 +1,277 @@
+//! Procedural subject textures for the patch database of texture synthesis (paper §6.2): no
+//! permissively licensed textured face database exists, so N subjects are generated on a mesh,
+//! each with its own detailed texture, deterministically from a seed.
+//!
+//! A subject's colour at vertex i with position p is the sum of: a base skin tone; a smooth,
+//! mirror-symmetric large-scale variation (four smooth fields shared by all subjects —
+//! random-phase 3D sinusoids of wavelength about the mesh's size, averaged over i and its
+//! mirror partner i' — mixed with per-subject Gaussian weights: the population's modes of
+//! variation); multi-scale detail (three octaves of
+//! random-phase 3D sinusoids, wavelengths 16, 8 and 4 mean edge lengths, evaluated at p); small
+//! dark spots; and a few larger asymmetric reddish blemishes. The detail carries most of the
+//! high-frequency energy, the base tone and the smooth variation most of the variance between
+//! subjects, as in real faces.
+
+use super::texture::Texture;
+use crate::TriMesh;
+use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+/// Parameters of [`procedural_textures`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProceduralOptions {
+    /// Number N of subjects.
+    pub n_subjects: usize,
+    /// Random seed: the same seed gives the same textures.
+    pub seed: u64,
+    /// Standard deviation of the detail (colour units, 0..=1 scale); default 0.04.
+    pub detail: f64,
+}
+
+impl Default for ProceduralOptions {
+    fn default() -> Self {
+        ProceduralOptions {
+            n_subjects: 12,
+            seed: 0,
+            detail: 0.04,
+        }
+    }
+}
+
+/// A uniform number in [0, 1).
+pub(crate) fn uniform(rng: &mut ChaCha8Rng) -> f64 {
+    (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+}
+
+fn range(rng: &mut ChaCha8Rng, lo: f64, hi: f64) -> f64 {
+    lo + (hi - lo) * uniform(rng)
+}
+
+/// A random unit vector (uniform on the sphere).
+fn direction(rng: &mut ChaCha8Rng) -> [f64; 3] {
+    let z = range(rng, -1.0, 1.0);
+    let a = range(rng, 0.0, std::f64::consts::TAU);
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    [r * a.cos(), r * a.sin(), z]
+}
+
+/// A sum of `n` random-phase plane waves of one wavelength with unit standard deviation.
+struct Waves {
+    k: Vec<[f64; 3]>,
+    phase: Vec<f64>,
+    scale: f64,
+}
+
+impl Waves {
+    fn new(rng: &mut ChaCha8Rng, n: usize, wavelength: f64) -> Waves {
+        let w = std::f64::consts::TAU / wavelength;
+        let mut k = Vec::with_capacity(n);
+        let mut phase = Vec::with_capacity(n);
+        for _ in 0..n {
+            // Jitter the wavelength by ±20% so that the octave is not a single frequency.
+            let s = w * range(rng, 0.8, 1.2);
+            k.push(direction(rng).map(|d| d * s));
+            phase.push(range(rng, 0.0, std::f64::consts::TAU));
+        }
+        Waves {
+            k,
+            phase,
+            scale: (2.0 / n.max(1) as f64).sqrt(),
+        }
+    }
+
+    fn eval(&self, p: [f64; 3]) -> f64 {
+        let s: f64 = self
+            .k
+            .iter()
+            .zip(&self.phase)
+            .map(|(k, ph)| (k[0] * p[0] + k[1] * p[1] + k[2] * p[2] + ph).sin())
+            .sum();
+        s * self.scale
+    }
+}
+
+/// A Gaussian blob: centre, radius and colour change at the centre.
+struct Blob {
+    centre: [f64; 3],
+    radius: f64,
+    delta: [f64; 3],
+}
+
+/// Mean edge length of `mesh` (0 for a mesh without edges).
+pub fn mean_edge_length(mesh: &TriMesh) -> f64 {
+    let p = mesh.positions();
+    let e = mesh.edges();
+    let sum: f64 = e
+        .iter()
+        .map(|[a, b]| {
+            let (a, b) = (p[*a as usize], p[*b as usize]);
+            ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+        })
+        .sum();
+    sum / e.len().max(1) as f64
+}
+
+/// A vertex drawn with probability proportional to its area (`cumulative`: running sums of the
+/// vertex areas, non-empty).
+fn area_weighted_vertex(rng: &mut ChaCha8Rng, cumulative: &[f64]) -> usize {
+    let total = cumulative.last().copied().unwrap_or(0.0);
+    let x = uniform(rng) * total;
+    cumulative
+        .partition_point(|c| *c <= x)
+        .min(cumulative.len() - 1)
+}
+
+/// The textures of `opts.n_subjects` procedural subjects on `mesh` (see the module doc), with
+/// `partner` (#V) the mirror partner of each vertex (the identity for none) for the symmetric
+/// large-scale variation. Returns one [`Texture`] per subject, colours clamped to [0, 1].
+/// Deterministic for a given seed, whatever the thread count.
+/// Cost: O(N · #V · 60) sine evaluations plus O(N · #V · spots), in parallel over subjects.
+pub fn procedural_textures(
+    mesh: &TriMesh,
+    partner: &[u32],
+    opts: &ProceduralOptions,
+) -> Vec<Texture> {
+    if mesh.n_vertices() == 0 {
+        return vec![Texture::from_colors(&[]); opts.n_subjects];
+    }
+    let h = mean_edge_length(mesh).max(f64::MIN_POSITIVE);
+    let area: f64 = mesh.face_areas().iter().sum();
+    let mut cumulative = Vec::with_capacity(mesh.n_vertices());
+    let mut run = 0.0;
+    for a in mesh.vertex_areas() {
+        run += a;
+        cumulative.push(run);
+    }
+    // Shared smooth modes of variation (the population's), each subject a random mix of them.
+    let mut global = ChaCha8Rng::seed_from_u64(opts.seed ^ 0x5EED_5EED);
+    let size = area.sqrt();
+    let modes: Vec<Waves> = (0..N_MODES)
+        .map(|_| {
+            let w = range(&mut global, 0.5, 1.2);
+            Waves::new(&mut global, 3, size * w)
+        })
+        .collect();
+    let mode_values: Vec<Vec<f64>> = modes
+        .par_iter()
+        .map(|m| symmetric_field(mesh, partner, m))
+        .collect();
+    (0..opts.n_subjects)
+        .into_par_iter()
+        .map(|s| {
+            let seed = opts
+                .seed
+                .wrapping_mul(0x9E37_79B9_7F4A_7C15)
+                .wrapping_add(s as u64);
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            subject(
+                mesh,
+                &mode_values,
+                &mut rng,
+                h,
+                area,
+                &cumulative,
+                opts.detail,
+            )
+        })
+        .collect()
+}
+
+/// Number of shared smooth modes of variation.
+const N_MODES: usize = 4;
+
+/// `waves` averaged over each vertex and its mirror partner (#V): a mirror-symmetric field.
+fn symmetric_field(mesh: &TriMesh, partner: &[u32], waves: &Waves) -> Vec<f64> {
+    let p = mesh.positions();
+    (0..p.len())
+        .map(|v| {
+            let mirror = p[partner.get(v).map_or(v, |&j| j as usize)];
+            0.5 * (waves.eval(p[v]) + waves.eval(mirror))
+        })
+        .collect()
+}
+
+fn subject(
+    mesh: &TriMesh,
+    modes: &[Vec<f64>],
+    rng: &mut ChaCha8Rng,
+    h: f64,
+    area: f64,
+    cumulative: &[f64],
+    detail: f64,
+) -> Texture {
+    let red = range(rng, 0.5, 0.85);
+    let green = red * range(rng, 0.62, 0.8);
+    let blue = green * range(rng, 0.72, 0.92);
+    let base = [red, green, blue];
+    // Each mode tints differently: brightness, redness, yellowness, brightness again.
+    let tints = [
+        [1.0, 1.0, 0.9],
+        [1.0, -0.4, -0.4],
+        [0.6, 0.6, -0.6],
+        [0.8, 0.9, 1.0],
+    ];
+    let coef: Vec<f64> = (0..modes.len())
+        .map(|_| 0.1 * super::pca::standard_normal(rng))
+        .collect();
+    let octaves = [16.0, 8.0, 4.0].map(|m| Waves::new(rng, 24, m * h));
+    let octave_weight = [0.65, 0.55, 0.5];
+    let chroma = Waves::new(rng, 12, 8.0 * h);
+    let n_spots = ((area / (12.0 * h).powi(2)) as usize).clamp(8, 400);
+    let p = mesh.positions();
+    let mut blobs = Vec::with_capacity(n_spots + 4);
+    for _ in 0..n_spots {
+        let v = area_weighted_vertex(rng, cumulative);
+        let d = range(rng, 0.06, 0.14);
+        blobs.push(Blob {
+            centre: p[v],
+            radius: range(rng, 1.5, 3.0) * h,
+            delta: [-d, -1.2 * d, -1.3 * d],
+        });
+    }
+    for _ in 0..3 {
+        let v = area_weighted_vertex(rng, cumulative);
+        let d = range(rng, 0.04, 0.08);
+        blobs.push(Blob {
+            centre: p[v],
+            radius: range(rng, 5.0, 9.0) * h,
+            delta: [d, -0.5 * d, -0.4 * d],
+        });
+    }
+    let mut channels = [vec![0.0; p.len()], vec![0.0; p.len()], vec![0.0; p.len()]];
+    for (v, &x) in p.iter().enumerate() {
+        let mut smooth = [0.0; 3];
+        for (k, (m, a)) in modes.iter().zip(&coef).enumerate() {
+            for c in 0..3 {
+                smooth[c] += a * tints[k % tints.len()][c] * m[v];
+            }
+        }
+        let lum: f64 = octaves
+            .iter()
+            .zip(octave_weight)
+            .map(|(o, w)| w * o.eval(x))
+            .sum::<f64>()
+            * detail;
+        let tint = 0.3 * detail * chroma.eval(x);
+        let mut c = [
+            base[0] + smooth[0] + lum + tint,
+            base[1] + smooth[1] + 0.9 * lum,
+            base[2] + smooth[2] + 0.8 * lum - tint,
+        ];
+        for b in &blobs {
+            let d2 = (0..3).map(|k| (x[k] - b.centre[k]).powi(2)).sum::<f64>();
+            let r2 = b.radius * b.radius;
+            if d2 < 9.0 * r2 {
+                let w = (-0.5 * d2 / r2).exp();
+                for (ck, dk) in c.iter_mut().zip(b.delta) {
+                    *ck += w * dk;
+                }
+            }
+        }
+        for k in 0..3 {
+            channels[k][v] = c[k].clamp(0.0, 1.0);
+        }
+    }
+    Texture { channels }
+}

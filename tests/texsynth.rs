@@ -1,0 +1,206 @@
+//! Quality gates of texture synthesis (paper §6.2) on the built-in creature with a procedural
+//! database of 16 subjects and a one-component PCA target.
+
+use meshpatch::segment::SegmentError;
+use meshpatch::shapes::creature;
+use meshpatch::synthesis::database::{database_files, load_database};
+use meshpatch::synthesis::{
+    evaluate, procedural_textures, synthesize, CompatibilityOptions, Database, PcaModel,
+    ProceduralOptions, Quality, SynthError, SynthOptions, Synthesis, Texture,
+};
+use std::sync::OnceLock;
+
+struct Fixture {
+    db: Database,
+    partner: Vec<u32>,
+    target: Texture,
+}
+
+fn fixture() -> &'static Fixture {
+    static F: OnceLock<Fixture> = OnceLock::new();
+    F.get_or_init(|| {
+        let shape = creature(2);
+        let opts = ProceduralOptions {
+            n_subjects: 16,
+            seed: 0,
+            ..ProceduralOptions::default()
+        };
+        let textures = procedural_textures(&shape.mesh, &shape.symmetry, &opts);
+        let db = Database {
+            names: (0..16).map(|s| format!("s{s}")).collect(),
+            mesh: shape.mesh,
+            textures,
+        };
+        let target = PcaModel::fit(&db.textures).unwrap().sample(1, 0).0;
+        Fixture {
+            db,
+            partner: shape.symmetry,
+            target,
+        }
+    })
+}
+
+fn run(opts: &SynthOptions) -> (Synthesis, Quality) {
+    let f = fixture();
+    let s = synthesize(&f.db, &f.target, &f.partner, opts, &|_| {}).unwrap();
+    let q = evaluate(&f.db, &f.target, &s, &opts.cg);
+    (s, q)
+}
+
+/// Subject of each vertex's core patch.
+fn vertex_subjects(s: &Synthesis) -> Vec<u32> {
+    s.segmentation
+        .sampling
+        .labels
+        .iter()
+        .map(|&l| s.subject[l as usize])
+        .collect()
+}
+
+#[test]
+fn symmetric_pairs_share_a_subject_and_detail_is_imported() {
+    let f = fixture();
+    let (s, q) = run(&SynthOptions::default());
+    let pair_of = &s.segmentation.patches.pair_of;
+    assert!(pair_of.iter().enumerate().any(|(m, &p)| p as usize != m));
+    for (m, &p) in pair_of.iter().enumerate() {
+        assert_eq!(s.subject[m], s.subject[p as usize], "pair {m}–{p}");
+    }
+    let per_vertex = vertex_subjects(&s);
+    for (v, &p) in f.partner.iter().enumerate() {
+        assert_eq!(
+            per_vertex[v], per_vertex[p as usize],
+            "vertex {v} and its mirror {p}"
+        );
+    }
+    // Several subjects are used: a hybrid, not a copy.
+    let mut used = s.subject.clone();
+    used.sort_unstable();
+    used.dedup();
+    assert!(used.len() >= 4, "{used:?}");
+    // Detail: ≥ 3× the target's high-frequency energy, within a factor 2 of the database's.
+    assert!(q.hf_result >= 3.0 * q.hf_target, "{q:?}");
+    assert!(
+        q.hf_result <= 2.0 * q.hf_database && q.hf_result >= 0.5 * q.hf_database,
+        "{q:?}"
+    );
+    // Fidelity: the low pass (scale 2 patch radii) of result − target stays under 0.03 (8/255).
+    assert!(q.low_pass_difference < 0.03, "{q:?}");
+    assert!(s.reports.iter().all(|r| r.converged), "{:?}", s.reports);
+}
+
+#[test]
+fn asymmetric_choices_break_some_mirror_pairs() {
+    let f = fixture();
+    let (s, _) = run(&SynthOptions {
+        symmetric: false,
+        ..SynthOptions::default()
+    });
+    let per_vertex = vertex_subjects(&s);
+    let broken = (0..f.partner.len())
+        .filter(|&v| per_vertex[v] != per_vertex[f.partner[v] as usize])
+        .count();
+    assert!(
+        broken > 100,
+        "only {broken} vertices differ from their mirror"
+    );
+}
+
+#[test]
+fn overlap_and_compatibility_lower_the_seams() {
+    let (_, q0) = run(&SynthOptions {
+        overlap: 0.0,
+        ..SynthOptions::default()
+    });
+    let (_, q5) = run(&SynthOptions::default());
+    let (sc, qc) = run(&SynthOptions {
+        compatibility: Some(CompatibilityOptions::default()),
+        ..SynthOptions::default()
+    });
+    let (d0, d5, dc) = (
+        q0.seams.disagreement,
+        q5.seams.disagreement,
+        qc.seams.disagreement,
+    );
+    assert!(d5 < d0, "overlap 0.5 {d5} vs 0 {d0}");
+    assert!(dc < 0.9 * d5, "compatibility {dc} vs greedy {d5}");
+    let r = sc.compatibility.unwrap();
+    assert!(r.energy_end <= r.energy_start && r.disagreement_end < r.disagreement_start);
+    assert!(qc.low_pass_difference < 0.03, "{qc:?}");
+}
+
+#[test]
+fn bad_inputs_give_clear_errors() {
+    let f = fixture();
+    // Seeds out of range.
+    let err = synthesize(
+        &f.db,
+        &f.target,
+        &f.partner,
+        &SynthOptions {
+            seeds: vec![5, 999_999],
+            ..SynthOptions::default()
+        },
+        &|_| {},
+    )
+    .unwrap_err();
+    assert!(matches!(
+        err,
+        SynthError::Segment(SegmentError::SeedOutOfRange {
+            vertex: 999_999,
+            ..
+        })
+    ));
+    // Subjects of different vertex counts: the error names the second subject.
+    let dir = tempfile::tempdir().unwrap();
+    let small = creature(1);
+    let big = &f.db.mesh;
+    let tex_small =
+        procedural_textures(&small.mesh, &small.symmetry, &ProceduralOptions::default());
+    let files = database_files(&[big], &f.db.textures[..1]).unwrap();
+    std::fs::write(dir.path().join("a.ply"), &files[0].1).unwrap();
+    let files = database_files(&[&small.mesh], &tex_small[..1]).unwrap();
+    std::fs::write(dir.path().join("b.ply"), &files[0].1).unwrap();
+    let err = load_database(dir.path()).unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        matches!(err, SynthError::SizeMismatch { ref subject, got: 2050, expected: 8194, .. } if subject == "b.ply"),
+        "{msg}"
+    );
+    assert!(msg.contains("b.ply") && msg.contains("a.ply"), "{msg}");
+    // Missing texture: a PLY without colours.
+    std::fs::remove_file(dir.path().join("b.ply")).unwrap();
+    let bare = meshpatch::mesh::io::encode_ply(big, &Default::default()).unwrap();
+    std::fs::write(dir.path().join("c.ply"), bare).unwrap();
+    let err = load_database(dir.path()).unwrap_err();
+    assert!(
+        matches!(err, SynthError::MissingTexture(ref s) if s == "c.ply"),
+        "{err}"
+    );
+    // A well-formed database round-trips its colours to 1/255.
+    std::fs::remove_file(dir.path().join("c.ply")).unwrap();
+    let db = load_database(dir.path()).unwrap();
+    assert_eq!(db.names, vec!["a.ply".to_string()]);
+    let d = db.textures[0].channels[0]
+        .iter()
+        .zip(&f.db.textures[0].channels[0])
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(d <= 0.5 / 255.0 + 1e-6, "{d}");
+    // Target of the wrong size.
+    let err = synthesize(
+        &f.db,
+        &tex_small[0],
+        &f.partner,
+        &SynthOptions::default(),
+        &|_| {},
+    )
+    .unwrap_err();
+    assert!(matches!(
+        err,
+        SynthError::TargetSize {
+            got: 2050,
+            expected: 8194
+        }
+    ));
+}
