@@ -85,8 +85,8 @@ struct SynthArgs {
     /// Random seed of the target.
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Principal components of the random target.
-    #[arg(long, default_value_t = 2)]
+    /// Principal components of the random target (few: a smooth, morphable-model-like face).
+    #[arg(long, default_value_t = 1)]
     components: usize,
     /// Symmetry map file (0-based partner per line); default DBDIR/symmetry.txt.
     #[arg(long, conflicts_with = "mirror")]
