@@ -12,6 +12,7 @@
 //! - [`poisson`]: cotangent Laplacian, face gradients, screened Poisson solver (§6).
 //! - [`render`]: pinhole cameras, z-buffer rasterization and shaded previews.
 //! - [`shapes`]: procedural meshes owned by the project (built-in defaults and test fixtures).
+//! - [`texture`]: multi-view texture stitching with patches and a screened Poisson blend (§6.1).
 //!
 //! The library does no printing and, apart from the explicit readers and writers in
 //! [`mesh::io`], no file I/O. See `docs/architecture.md` for the map from modules to the paper.
@@ -27,6 +28,7 @@ pub mod render;
 pub mod segment;
 pub mod shapes;
 pub mod symmetry;
+pub mod texture;
 pub mod timings;
 
 pub use error::MeshError;

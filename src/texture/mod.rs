@@ -1,0 +1,27 @@
+//! Multi-view texture stitching with uniform overlapping patches and a screened Poisson blend
+//! (paper §6.1).
+//!
+//! A mesh is seen by several calibrated views that disagree in exposure, lighting, specularity
+//! and registration; the pipeline samples each view on the vertices ([`views`]), segments the
+//! mesh into uniform overlapping patches without symmetry ([`crate::segment`]), chooses views per
+//! patch by mean viewing angle ([`selection`]) and blends the selected textures by a screened
+//! Poisson equation with least-angle face gradients ([`stitch`]). [`pipeline`] chains the
+//! stages; [`cameras`] reads calibrations, [`synthetic`] makes views with a known texture,
+//! [`metrics`] scores results and [`atlas`] bakes per-vertex colours into a UV texture image.
+
+pub mod atlas;
+pub mod cameras;
+pub mod error;
+pub mod metrics;
+pub mod pipeline;
+pub mod selection;
+pub mod stitch;
+pub mod synthetic;
+pub mod views;
+
+pub use cameras::{read_views, ViewSpec};
+pub use error::TextureError;
+pub use pipeline::{prepare, PipelineOptions, Prepared};
+pub use selection::{select_views, Selection};
+pub use stitch::{stitch, Method, StitchInputs, StitchOptions, Stitched};
+pub use views::{sample_view, sample_views, SampleOptions, ViewImage, ViewSamples};

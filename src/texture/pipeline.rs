@@ -1,0 +1,176 @@
+//! The stitching pipeline of paper §6.1 up to the blend, as one call: view sampling
+//! ([`super::views`]), uniform overlapping segmentation without symmetry ([`crate::segment`]),
+//! per-patch view selection ([`super::selection`]) and the Poisson operators of the mesh; the
+//! methods of [`super::stitch`] then run on the result. Each stage is timed.
+
+use super::error::TextureError;
+use super::selection::{select_views, Selection};
+use super::stitch::{stitch, Method, StitchInputs, StitchOptions, Stitched};
+use super::views::{sample_views, SampleOptions, ViewImage, ViewSamples};
+use crate::poisson::ScreenedPoisson;
+use crate::render::Camera;
+use crate::segment::{segment, Progress, SegmentOptions, Segmentation};
+use crate::timings::Timings;
+use crate::TriMesh;
+
+/// Parameters of [`prepare`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PipelineOptions {
+    /// View sampling.
+    pub sample: SampleOptions,
+    /// Number of patches M (paper: 100).
+    pub n_patches: usize,
+    /// Patch overlap σ (paper: 0.5).
+    pub overlap: f64,
+    /// Random seed of the segmentation.
+    pub seed: u64,
+}
+
+impl Default for PipelineOptions {
+    fn default() -> Self {
+        PipelineOptions {
+            sample: SampleOptions::default(),
+            n_patches: 100,
+            overlap: 0.5,
+            seed: 0,
+        }
+    }
+}
+
+/// Everything the methods need, computed once for a mesh and its views.
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    /// Per-view samples.
+    pub samples: Vec<ViewSamples>,
+    /// The segmentation (grown patches in `grown.members`, core labels in `sampling.labels`).
+    pub segmentation: Segmentation,
+    /// View order of every grown patch.
+    pub selection: Selection,
+    /// L, M and face gradients of the mesh.
+    pub poisson: ScreenedPoisson,
+    /// Wall time of `sampling`, `segmentation`, `selection`, `operators`.
+    pub timings: Timings,
+}
+
+/// Samples the views (`cameras[k]` with `images[k]`), segments `mesh` into `opts.n_patches`
+/// patches with overlap `opts.overlap` (identity symmetry), selects views per patch and builds
+/// the Poisson operators. `progress` receives the segmentation's progress. Errors: view
+/// mismatches ([`sample_views`]), no views, segmentation errors. Cost: one depth render per
+/// view, one segmentation (see `docs/benchmarks.md`), O(#F log #F) operators.
+pub fn prepare(
+    mesh: &TriMesh,
+    cameras: &[Camera],
+    images: &[ViewImage],
+    opts: &PipelineOptions,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Prepared, TextureError> {
+    if cameras.is_empty() {
+        return Err(TextureError::Invalid("no views to stitch".into()));
+    }
+    let mut timings = Timings::new();
+    let samples = timings.time("sampling", || {
+        sample_views(mesh, cameras, images, &opts.sample)
+    })?;
+    let identity: Vec<u32> = (0..mesh.n_vertices() as u32).collect();
+    let seg_opts = SegmentOptions {
+        n_patches: opts.n_patches,
+        overlap: opts.overlap,
+        seed: opts.seed,
+        ..SegmentOptions::default()
+    };
+    let segmentation = timings.time("segmentation", || {
+        segment(mesh, &identity, &seg_opts, progress)
+    })?;
+    let selection = timings.time("selection", || {
+        select_views(&samples, &segmentation.grown.members)
+    });
+    let poisson = timings.time("operators", || ScreenedPoisson::new(mesh));
+    Ok(Prepared {
+        samples,
+        segmentation,
+        selection,
+        poisson,
+        timings,
+    })
+}
+
+impl Prepared {
+    /// The inputs of [`stitch`] for `mesh` (the mesh given to [`prepare`]).
+    pub fn inputs<'a>(&'a self, mesh: &'a TriMesh) -> StitchInputs<'a> {
+        StitchInputs {
+            mesh,
+            samples: &self.samples,
+            patches: &self.segmentation.grown.members,
+            selection: &self.selection,
+            poisson: &self.poisson,
+        }
+    }
+
+    /// Runs `method` on `mesh` (the mesh given to [`prepare`]). Cost: see [`stitch`].
+    pub fn stitch(&self, mesh: &TriMesh, method: Method, opts: &StitchOptions) -> Stitched {
+        stitch(&self.inputs(mesh), method, opts)
+    }
+}
+
+/// The score of one method on one held-out view.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct HeldOutScore {
+    /// Index of the held-out view.
+    pub view: usize,
+    /// The method.
+    pub method: Method,
+    /// PSNR (dB, peak 1) of the render against the held-out image inside the silhouette.
+    pub psnr: f64,
+}
+
+impl Prepared {
+    /// Leave-one-view-out evaluation: for each view `h` of `held_out`, stitches with every
+    /// method of `methods` from the other views only (their samples, a new per-patch
+    /// selection, the same patches), renders the result into `cameras[h]` and scores it
+    /// against `images[h]` inside the mesh silhouette ([`super::metrics::psnr`]). `self` must
+    /// come from [`prepare`] on `mesh`, `cameras`, `images`. Views out of range are skipped.
+    /// Cost: per held-out view, one selection and the methods' stitches and a render.
+    pub fn leave_one_out(
+        &self,
+        mesh: &TriMesh,
+        cameras: &[Camera],
+        images: &[ViewImage],
+        held_out: &[usize],
+        methods: &[Method],
+        opts: &StitchOptions,
+    ) -> Vec<HeldOutScore> {
+        let mut out = Vec::new();
+        for &h in held_out
+            .iter()
+            .filter(|&&h| h < self.samples.len() && h < images.len())
+        {
+            let rest: Vec<ViewSamples> = self
+                .samples
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| *k != h)
+                .map(|(_, s)| s.clone())
+                .collect();
+            let selection = select_views(&rest, &self.segmentation.grown.members);
+            let inputs = StitchInputs {
+                mesh,
+                samples: &rest,
+                patches: &self.segmentation.grown.members,
+                selection: &selection,
+                poisson: &self.poisson,
+            };
+            for &method in methods {
+                let result = stitch(&inputs, method, opts);
+                let (render, mask) =
+                    super::metrics::render_colors(mesh, &cameras[h], &result.colors, [0.0; 3]);
+                let psnr = super::metrics::psnr(&render, &images[h], &mask).unwrap_or(f64::NAN);
+                out.push(HeldOutScore {
+                    view: h,
+                    method,
+                    psnr,
+                });
+            }
+        }
+        out
+    }
+}

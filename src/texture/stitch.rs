@@ -1,0 +1,379 @@
+//! The stitching methods of paper §6.1: two vertex baselines, the coarse patch texture, and the
+//! screened Poisson blend with per-face gradients chosen by least viewing angle, either among the
+//! views (vertex-poisson, our reimplementation of [CLB*09]) or among the patches containing the
+//! face (patch-poisson, the paper's method).
+//!
+//! The blend minimises Σ_faces A_t |∇f − g_t|² + λ Σ_vertices a_i (f_i − c_i)² per colour
+//! channel, i.e. (L + λM) f = Gᵀ A g + λ M c ([`crate::poisson::screened`]), with g_t zero on
+//! unobserved faces and c the coarse texture. λ is relative to the mesh's total area (the
+//! system uses λ / ΣA_t), so the default 1e-6 means the same for any scene scale. Channels are
+//! solved in parallel by Jacobi-preconditioned CG warm-started from c.
+
+use super::selection::Selection;
+use super::views::ViewSamples;
+use crate::poisson::{screened_poisson, CgOptions, CgReport, ScreenedPoisson};
+use crate::segment::IndexSets;
+use crate::TriMesh;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// A stitching method (paper §6.1, Fig. 7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// Per vertex, the mean colour of the views that observe it (Fig. 7a).
+    Average,
+    /// Per vertex, the colour of the view with the least viewing angle (Fig. 7b).
+    BestVertex,
+    /// The coarse texture: each patch's selected texture, averaged in overlaps (Fig. 7c).
+    PatchAverage,
+    /// Screened Poisson with least-angle view gradients per face, no patches ([CLB*09], Fig. 7i).
+    VertexPoisson,
+    /// Screened Poisson with least-angle patch gradients per face (the paper's method, Fig. 7f).
+    PatchPoisson,
+}
+
+impl Method {
+    /// Every method, baselines first.
+    pub const ALL: [Method; 5] = [
+        Method::Average,
+        Method::BestVertex,
+        Method::PatchAverage,
+        Method::VertexPoisson,
+        Method::PatchPoisson,
+    ];
+
+    /// The command-line name (`average`, `best-vertex`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Average => "average",
+            Method::BestVertex => "best-vertex",
+            Method::PatchAverage => "patch-average",
+            Method::VertexPoisson => "vertex-poisson",
+            Method::PatchPoisson => "patch-poisson",
+        }
+    }
+
+    /// Parses a command-line name; `None` when unknown.
+    pub fn from_name(name: &str) -> Option<Method> {
+        Method::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// Whether the method needs the patches.
+    pub fn uses_patches(self) -> bool {
+        matches!(self, Method::PatchAverage | Method::PatchPoisson)
+    }
+}
+
+/// Parameters of the Poisson blend.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StitchOptions {
+    /// Screening weight λ relative to the total mesh area (paper: 1e-6).
+    pub lambda: f64,
+    /// CG stopping rule for each channel.
+    pub cg: CgOptions,
+}
+
+impl Default for StitchOptions {
+    fn default() -> Self {
+        StitchOptions {
+            lambda: 1e-6,
+            cg: CgOptions {
+                tolerance: 1e-5,
+                max_iterations: 2000,
+            },
+        }
+    }
+}
+
+/// A stitched texture.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stitched {
+    /// Per-vertex colour (#V, RGB clamped to 0..=1).
+    pub colors: Vec<[f32; 3]>,
+    /// Whether some view observes the vertex (#V); the others are filled (module doc).
+    pub observed: Vec<bool>,
+    /// Solver report per channel (R, G, B) for the Poisson methods.
+    pub solves: Option<[CgReport; 3]>,
+}
+
+/// What the stitching methods work from: the view samples, the grown patches, their view
+/// selection and the Poisson operators of the mesh.
+#[derive(Debug, Clone)]
+pub struct StitchInputs<'a> {
+    /// The mesh.
+    pub mesh: &'a TriMesh,
+    /// One entry per view.
+    pub samples: &'a [ViewSamples],
+    /// Grown (overlapping) patches, vertex sets.
+    pub patches: &'a IndexSets,
+    /// Their view orders ([`super::selection::select_views`]).
+    pub selection: &'a Selection,
+    /// L, M and the face gradients of `mesh`.
+    pub poisson: &'a ScreenedPoisson,
+}
+
+/// Stitches one texture with `method` (module doc). Unobserved vertices: the non-Poisson
+/// methods give them the mean observed colour; the Poisson methods fill them smoothly (zero
+/// gradients). Cost: O(#V · views) for the baselines, plus the patch memberships for the patch
+/// methods, plus three CG solves (O(nnz) per iteration) for the Poisson methods.
+pub fn stitch(inputs: &StitchInputs, method: Method, opts: &StitchOptions) -> Stitched {
+    let observed: Vec<bool> = (0..inputs.mesh.n_vertices())
+        .map(|i| inputs.samples.iter().any(|s| s.observed[i]))
+        .collect();
+    let (colors, solves) = match method {
+        Method::Average => (fill(average(inputs.samples)), None),
+        Method::BestVertex => (fill(best_vertex(inputs.samples)), None),
+        Method::PatchAverage => (fill(patch_average(inputs)), None),
+        Method::VertexPoisson => {
+            let c = fill(best_vertex(inputs.samples));
+            let g = vertex_gradients(inputs);
+            let (f, r) = blend(inputs, &g, &c, opts);
+            (f, Some(r))
+        }
+        Method::PatchPoisson => {
+            let c = fill(patch_average(inputs));
+            let g = patch_gradients(inputs);
+            let (f, r) = blend(inputs, &g, &c, opts);
+            (f, Some(r))
+        }
+    };
+    Stitched {
+        colors,
+        observed,
+        solves,
+    }
+}
+
+/// Per vertex, the mean colour over the views observing it.
+pub fn average(samples: &[ViewSamples]) -> Vec<Option<[f32; 3]>> {
+    let n = samples.first().map_or(0, |s| s.observed.len());
+    (0..n)
+        .map(|i| {
+            let mut sum = [0.0f32; 3];
+            let mut k = 0;
+            for s in samples.iter().filter(|s| s.observed[i]) {
+                (0..3).for_each(|c| sum[c] += s.colors[i][c]);
+                k += 1;
+            }
+            (k > 0).then(|| sum.map(|x| x / k as f32))
+        })
+        .collect()
+}
+
+/// Per vertex, the colour of the observing view with the least viewing angle (ties: lower
+/// view index).
+pub fn best_vertex(samples: &[ViewSamples]) -> Vec<Option<[f32; 3]>> {
+    let n = samples.first().map_or(0, |s| s.observed.len());
+    (0..n)
+        .map(|i| {
+            samples
+                .iter()
+                .filter(|s| s.observed[i])
+                .min_by(|a, b| a.angles[i].total_cmp(&b.angles[i]))
+                .map(|s| s.colors[i])
+        })
+        .collect()
+}
+
+/// The coarse texture: per vertex, the mean over the patches containing it of the patch's
+/// selected colour there (first view of the patch's order that observes the vertex).
+pub fn patch_average(inputs: &StitchInputs) -> Vec<Option<[f32; 3]>> {
+    let n = inputs.mesh.n_vertices();
+    let mut sum = vec![[0.0f32; 3]; n];
+    let mut count = vec![0u32; n];
+    for m in 0..inputs.patches.len() {
+        for &v in inputs.patches.set(m) {
+            if let Some(k) = inputs.selection.source(m, v, inputs.samples) {
+                let c = inputs.samples[k as usize].colors[v as usize];
+                (0..3).for_each(|d| sum[v as usize][d] += c[d]);
+                count[v as usize] += 1;
+            }
+        }
+    }
+    sum.into_iter()
+        .zip(count)
+        .map(|(s, k)| (k > 0).then(|| s.map(|x| x / k as f32)))
+        .collect()
+}
+
+/// Replaces missing colours by the mean of the present ones (mid-grey when none is).
+fn fill(colors: Vec<Option<[f32; 3]>>) -> Vec<[f32; 3]> {
+    let present: Vec<[f32; 3]> = colors.iter().flatten().copied().collect();
+    let mean = if present.is_empty() {
+        [0.5; 3]
+    } else {
+        let mut s = [0.0f64; 3];
+        for c in &present {
+            (0..3).for_each(|d| s[d] += c[d] as f64);
+        }
+        s.map(|x| (x / present.len() as f64) as f32)
+    };
+    colors.into_iter().map(|c| c.unwrap_or(mean)).collect()
+}
+
+/// Gradients of the three hat functions on every face (#F × corner × xyz), as in
+/// [`crate::poisson::gradient`]: ∇φ_k = n × e_k / |n|², zero on degenerate faces.
+fn hat_gradients(mesh: &TriMesh) -> Vec<[[f64; 3]; 3]> {
+    let p = mesh.positions();
+    mesh.triangles()
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|v| p[v as usize]);
+            let n = cross(sub(b, a), sub(c, a));
+            let nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+            if nn <= f64::MIN_POSITIVE {
+                return [[0.0; 3]; 3];
+            }
+            [sub(c, b), sub(a, c), sub(b, a)].map(|e| cross(n, e).map(|x| x / nn))
+        })
+        .collect()
+}
+
+/// Per-face target gradients of the three channels (#F × channel × xyz).
+type FaceField = Vec<[[f64; 3]; 3]>;
+
+/// The gradient on a face of the P1 colour field with corner colours `corner`.
+fn face_gradient(basis: &[[f64; 3]; 3], corner: [[f32; 3]; 3]) -> [[f64; 3]; 3] {
+    let mut g = [[0.0; 3]; 3];
+    for (k, b) in basis.iter().enumerate() {
+        for ch in 0..3 {
+            for d in 0..3 {
+                g[ch][d] += corner[k][ch] as f64 * b[d];
+            }
+        }
+    }
+    g
+}
+
+/// vertex-poisson: on each face, the gradient of the view with the least mean corner angle
+/// among the views observing all three corners; zero when none does.
+fn vertex_gradients(inputs: &StitchInputs) -> FaceField {
+    let basis = hat_gradients(inputs.mesh);
+    inputs
+        .mesh
+        .triangles()
+        .par_iter()
+        .zip(basis.par_iter())
+        .map(|(t, b)| {
+            let best = inputs
+                .samples
+                .iter()
+                .filter(|s| t.iter().all(|&v| s.observed[v as usize]))
+                .map(|s| (t.iter().map(|&v| s.angles[v as usize]).sum::<f32>(), s))
+                .min_by(|a, b| a.0.total_cmp(&b.0));
+            match best {
+                Some((_, s)) => face_gradient(b, t.map(|v| s.colors[v as usize])),
+                None => [[0.0; 3]; 3],
+            }
+        })
+        .collect()
+}
+
+/// Patches of each vertex, CSR (offsets #V + 1, patch ids ascending).
+fn vertex_patches(n: usize, patches: &IndexSets) -> (Vec<u32>, Vec<u32>) {
+    let mut offsets = vec![0u32; n + 1];
+    for m in 0..patches.len() {
+        for &v in patches.set(m) {
+            offsets[v as usize + 1] += 1;
+        }
+    }
+    for i in 0..n {
+        offsets[i + 1] += offsets[i];
+    }
+    let mut next = offsets.clone();
+    let mut ids = vec![0u32; offsets[n] as usize];
+    for m in 0..patches.len() {
+        for &v in patches.set(m) {
+            ids[next[v as usize] as usize] = m as u32;
+            next[v as usize] += 1;
+        }
+    }
+    (offsets, ids)
+}
+
+/// patch-poisson: on each face, among the patches containing all three corners (else those
+/// containing any corner), the selected texture with the least mean corner angle; its gradient,
+/// or zero when no patch texture observes all three corners.
+fn patch_gradients(inputs: &StitchInputs) -> FaceField {
+    let basis = hat_gradients(inputs.mesh);
+    let (offsets, ids) = vertex_patches(inputs.mesh.n_vertices(), inputs.patches);
+    let of = |v: u32| &ids[offsets[v as usize] as usize..offsets[v as usize + 1] as usize];
+    inputs
+        .mesh
+        .triangles()
+        .par_iter()
+        .zip(basis.par_iter())
+        .map(|(t, b)| {
+            let (p0, p1, p2) = (of(t[0]), of(t[1]), of(t[2]));
+            let full: Vec<u32> = p0
+                .iter()
+                .copied()
+                .filter(|m| p1.binary_search(m).is_ok() && p2.binary_search(m).is_ok())
+                .collect();
+            let candidates: Vec<u32> = if full.is_empty() {
+                let mut any: Vec<u32> = p0.iter().chain(p1).chain(p2).copied().collect();
+                any.sort_unstable();
+                any.dedup();
+                any
+            } else {
+                full
+            };
+            let mut best: Option<(f32, [[f32; 3]; 3])> = None;
+            for m in candidates {
+                let mut angle = 0.0;
+                let mut corner = [[0.0f32; 3]; 3];
+                let mut ok = true;
+                for (k, &v) in t.iter().enumerate() {
+                    match inputs.selection.source(m as usize, v, inputs.samples) {
+                        Some(s) => {
+                            let s = &inputs.samples[s as usize];
+                            angle += s.angles[v as usize];
+                            corner[k] = s.colors[v as usize];
+                        }
+                        None => ok = false,
+                    }
+                }
+                if ok && best.map_or(true, |(a, _)| angle < a) {
+                    best = Some((angle, corner));
+                }
+            }
+            best.map_or([[0.0; 3]; 3], |(_, c)| face_gradient(b, c))
+        })
+        .collect()
+}
+
+/// Solves the screened Poisson blend of the three channels in parallel, warm-started from `c`.
+fn blend(
+    inputs: &StitchInputs,
+    g: &FaceField,
+    c: &[[f32; 3]],
+    opts: &StitchOptions,
+) -> (Vec<[f32; 3]>, [CgReport; 3]) {
+    let lambda = opts.lambda / inputs.mesh.total_area().max(f64::MIN_POSITIVE);
+    let system = inputs.poisson.system(lambda);
+    let solved: Vec<(Vec<f64>, CgReport)> = (0..3)
+        .into_par_iter()
+        .map(|ch| {
+            let gc: Vec<[f64; 3]> = g.iter().map(|f| f[ch]).collect();
+            let cc: Vec<f64> = c.iter().map(|x| x[ch] as f64).collect();
+            screened_poisson(inputs.poisson, &system, &gc, &cc, lambda, &opts.cg)
+        })
+        .collect();
+    let colors = (0..c.len())
+        .map(|i| [0, 1, 2].map(|ch| solved[ch].0[i].clamp(0.0, 1.0) as f32))
+        .collect();
+    (colors, [solved[0].1, solved[1].1, solved[2].1])
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}

@@ -1,0 +1,210 @@
+//! View sampling (paper §6.1, first step): for each calibrated view, which vertices it
+//! observes, their colour and their viewing angle.
+//!
+//! A vertex is observed by a view when it projects inside the image, faces the camera (its
+//! normal makes an angle below π/2 with the ray towards the camera centre) and passes the depth
+//! test: its depth exceeds the depth buffer's ([`render_depth`]) at its pixel by at most a
+//! tolerance relative to the scene size (the mesh diagonal). Its colour is the bilinear
+//! interpolation of the image at its projection; its viewing angle is the angle between the
+//! vertex normal and the ray. Unobserved vertices get the angle π/2, as in the paper, so views
+//! that miss part of a patch are penalised when patches choose views.
+
+use super::cameras::ViewSpec;
+use super::error::TextureError;
+use crate::render::{render_depth, Camera};
+use crate::TriMesh;
+use rayon::prelude::*;
+use std::f32::consts::FRAC_PI_2;
+
+/// A view's image as linear RGB floats in 0..=1, row-major.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ViewImage {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width * height` pixels, row-major, RGB in 0..=1 (the file's values, no gamma change).
+    pub pixels: Vec<[f32; 3]>,
+}
+
+impl ViewImage {
+    /// Converts an 8-bit image. Cost: O(pixels).
+    pub fn from_rgb8(image: &image::RgbImage) -> ViewImage {
+        ViewImage {
+            width: image.width(),
+            height: image.height(),
+            pixels: image
+                .pixels()
+                .map(|p| p.0.map(|c| c as f32 / 255.0))
+                .collect(),
+        }
+    }
+
+    /// The image as 8 bits per channel (values clamped to 0..=1). Cost: O(pixels).
+    pub fn to_rgb8(&self) -> image::RgbImage {
+        let mut out = image::RgbImage::new(self.width, self.height);
+        for (p, c) in out.pixels_mut().zip(&self.pixels) {
+            p.0 = c.map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8);
+        }
+        out
+    }
+
+    /// Reads the image of `view` (PNG or JPEG) and checks its size against the camera's.
+    /// Errors: [`TextureError::Image`] for a missing or undecodable file,
+    /// [`TextureError::View`] (field `size`) for a size other than the camera's.
+    /// Cost: O(pixels).
+    pub fn load(view: &ViewSpec) -> Result<ViewImage, TextureError> {
+        let img = image::open(&view.image_path).map_err(|e| TextureError::Image {
+            view: view.name.clone(),
+            path: view.image_path.clone(),
+            message: if view.image_path.is_file() {
+                e.to_string()
+            } else {
+                "missing image".into()
+            },
+        })?;
+        let (w, h) = (img.width(), img.height());
+        if (w, h) != (view.camera.width, view.camera.height) {
+            return Err(TextureError::view(
+                &view.name,
+                "size",
+                format!(
+                    "the camera is for {}×{} pixels but the image is {w}×{h}",
+                    view.camera.width, view.camera.height
+                ),
+            ));
+        }
+        Ok(ViewImage::from_rgb8(&img.to_rgb8()))
+    }
+
+    /// Bilinear interpolation at pixel coordinates (`u`, `v`) (pixel centres at integers),
+    /// clamped to the image. Cost: O(1).
+    pub fn bilinear(&self, u: f64, v: f64) -> [f32; 3] {
+        let (w, h) = (self.width as usize, self.height as usize);
+        let u = u.clamp(0.0, (w - 1) as f64);
+        let v = v.clamp(0.0, (h - 1) as f64);
+        let (i0, j0) = (u.floor() as usize, v.floor() as usize);
+        let (i1, j1) = ((i0 + 1).min(w - 1), (j0 + 1).min(h - 1));
+        let (a, b) = ((u - i0 as f64) as f32, (v - j0 as f64) as f32);
+        let p = |i: usize, j: usize| self.pixels[j * w + i];
+        let (p00, p10, p01, p11) = (p(i0, j0), p(i1, j0), p(i0, j1), p(i1, j1));
+        [0, 1, 2].map(|c| {
+            (1.0 - b) * ((1.0 - a) * p00[c] + a * p10[c]) + b * ((1.0 - a) * p01[c] + a * p11[c])
+        })
+    }
+}
+
+/// Parameters of view sampling.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SampleOptions {
+    /// Depth-test tolerance as a fraction of the mesh diagonal (default 0.005).
+    pub depth_tolerance: f64,
+}
+
+impl Default for SampleOptions {
+    fn default() -> Self {
+        SampleOptions {
+            depth_tolerance: 0.005,
+        }
+    }
+}
+
+/// What one view sees of the mesh, per vertex.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ViewSamples {
+    /// Sampled colour (#V, RGB in 0..=1); zero where unobserved.
+    pub colors: Vec<[f32; 3]>,
+    /// Viewing angle in radians (#V), in [0, π/2); exactly π/2 where unobserved.
+    pub angles: Vec<f32>,
+    /// Whether the view observes the vertex (#V).
+    pub observed: Vec<bool>,
+}
+
+impl ViewSamples {
+    /// Fraction of vertices observed, in 0..=1.
+    pub fn coverage(&self) -> f64 {
+        let n = self.observed.iter().filter(|&&o| o).count();
+        n as f64 / self.observed.len().max(1) as f64
+    }
+}
+
+/// Samples one view: visibility, colour and viewing angle of every vertex of `mesh`
+/// (module doc), for the image `image` of the camera `camera` (same size). Cost:
+/// O(#F + pixels) for the depth buffer, O(#V) for the vertices.
+pub fn sample_view(
+    mesh: &TriMesh,
+    camera: &Camera,
+    image: &ViewImage,
+    opts: &SampleOptions,
+) -> ViewSamples {
+    let n = mesh.n_vertices();
+    let buffer = render_depth(mesh, camera);
+    let tolerance = opts.depth_tolerance * mesh.diagonal();
+    let centre = camera.centre();
+    let mut out = ViewSamples {
+        colors: vec![[0.0; 3]; n],
+        angles: vec![FRAC_PI_2; n],
+        observed: vec![false; n],
+    };
+    let (w, h) = (camera.width as f64, camera.height as f64);
+    for (i, (p, nrm)) in mesh
+        .positions()
+        .iter()
+        .zip(mesh.vertex_normals())
+        .enumerate()
+    {
+        let Some((u, v, z)) = camera.project(*p) else {
+            continue;
+        };
+        if !(u >= 0.0 && v >= 0.0 && u <= w - 1.0 && v <= h - 1.0) {
+            continue;
+        }
+        let ray = [centre[0] - p[0], centre[1] - p[1], centre[2] - p[2]];
+        let len = (ray[0] * ray[0] + ray[1] * ray[1] + ray[2] * ray[2]).sqrt();
+        let cos = (nrm[0] * ray[0] + nrm[1] * ray[1] + nrm[2] * ray[2]) / len;
+        if cos.is_nan() || cos <= 1e-6 {
+            continue;
+        }
+        let pixel = buffer.index(u.round() as u32, v.round() as u32);
+        if z > buffer.depth[pixel] as f64 + tolerance {
+            continue;
+        }
+        out.observed[i] = true;
+        out.angles[i] = (cos.min(1.0).acos() as f32).min(FRAC_PI_2 - 1e-6);
+        out.colors[i] = image.bilinear(u, v);
+    }
+    out
+}
+
+/// Samples every view in parallel (rayon); `cameras[k]` goes with `images[k]`.
+/// Errors: [`TextureError::Invalid`] when the counts differ or an image's size is not its
+/// camera's. Cost: the sum of [`sample_view`] over the views, spread over the threads.
+pub fn sample_views(
+    mesh: &TriMesh,
+    cameras: &[Camera],
+    images: &[ViewImage],
+    opts: &SampleOptions,
+) -> Result<Vec<ViewSamples>, TextureError> {
+    if cameras.len() != images.len() {
+        return Err(TextureError::Invalid(format!(
+            "camera count mismatch: {} cameras for {} images",
+            cameras.len(),
+            images.len()
+        )));
+    }
+    for (k, (c, im)) in cameras.iter().zip(images).enumerate() {
+        if (c.width, c.height) != (im.width, im.height)
+            || im.pixels.len() != (im.width * im.height) as usize
+        {
+            return Err(TextureError::Invalid(format!(
+                "view {k}: image is {}×{} but the camera is for {}×{}",
+                im.width, im.height, c.width, c.height
+            )));
+        }
+    }
+    Ok(cameras
+        .par_iter()
+        .zip(images.par_iter())
+        .map(|(c, im)| sample_view(mesh, c, im, opts))
+        .collect())
+}
