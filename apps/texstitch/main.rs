@@ -59,7 +59,7 @@ struct Common {
     #[arg(long, default_value_t = 1e-6)]
     lambda: f64,
     /// CG relative-residual tolerance.
-    #[arg(long, default_value_t = 1e-5)]
+    #[arg(long, default_value_t = 1e-3)]
     tolerance: f64,
     /// CG iteration cap per channel.
     #[arg(long, default_value_t = 2000)]

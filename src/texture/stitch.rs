@@ -79,7 +79,7 @@ impl Default for StitchOptions {
         StitchOptions {
             lambda: 1e-6,
             cg: CgOptions {
-                tolerance: 1e-5,
+                tolerance: 1e-3,
                 max_iterations: 2000,
             },
         }

@@ -173,6 +173,7 @@ pub fn render_view(
     let (pos, nrm, tris) = (mesh.positions(), mesh.vertex_normals(), mesh.triangles());
     let scale = mesh.diagonal();
     let eye = camera.centre();
+    let sign = super::views::outward_sign(mesh);
     // Light from the camera's upper right: the camera's x axis is right, y down.
     let r = &camera.rotation;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -194,7 +195,7 @@ pub fn render_view(
                 texel(image, uv)
             }
         };
-        let n = unit(at(nrm));
+        let n = unit(at(nrm).map(|x| sign * x));
         let view = unit([eye[0] - x[0], eye[1] - x[1], eye[2] - x[2]]);
         let light = unit([0, 1, 2].map(|d| view[d] + 0.6 * r[0][d] - 0.6 * r[1][d]));
         let half = unit([0, 1, 2].map(|d| view[d] + light[d]));

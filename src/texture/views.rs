@@ -4,14 +4,16 @@
 //! A vertex is observed by a view when it projects inside the image, faces the camera (its
 //! normal makes an angle below π/2 with the ray towards the camera centre) and passes the depth
 //! test: its depth exceeds the depth buffer's ([`render_depth`]) at its pixel by at most a
-//! tolerance relative to the scene size (the mesh diagonal). Its colour is the bilinear
+//! tolerance relative to the scene size (the mesh diagonal); optionally it must also not lie
+//! within a margin of a silhouette or depth discontinuity ([`SampleOptions::edge_margin`]). Its colour is the bilinear
 //! interpolation of the image at its projection; its viewing angle is the angle between the
-//! vertex normal and the ray. Unobserved vertices get the angle π/2, as in the paper, so views
+//! vertex normal and the ray. Normals are taken outwards whatever the winding of a closed mesh
+//! ([`outward_sign`]). Unobserved vertices get the angle π/2, as in the paper, so views
 //! that miss part of a patch are penalised when patches choose views.
 
 use super::cameras::ViewSpec;
 use super::error::TextureError;
-use crate::render::{render_depth, Camera};
+use crate::render::{render_depth, Camera, DepthBuffer};
 use crate::TriMesh;
 use rayon::prelude::*;
 use std::f32::consts::FRAC_PI_2;
@@ -99,12 +101,17 @@ impl ViewImage {
 pub struct SampleOptions {
     /// Depth-test tolerance as a fraction of the mesh diagonal (default 0.005).
     pub depth_tolerance: f64,
+    /// Vertices within this many pixels of a silhouette or depth discontinuity are left
+    /// unobserved (their samples mix in the background or the occluder); 0 (default) disables
+    /// the check.
+    pub edge_margin: u32,
 }
 
 impl Default for SampleOptions {
     fn default() -> Self {
         SampleOptions {
             depth_tolerance: 0.005,
+            edge_margin: 0,
         }
     }
 }
@@ -147,6 +154,7 @@ pub fn sample_view(
         observed: vec![false; n],
     };
     let (w, h) = (camera.width as f64, camera.height as f64);
+    let sign = outward_sign(mesh);
     for (i, (p, nrm)) in mesh
         .positions()
         .iter()
@@ -161,12 +169,17 @@ pub fn sample_view(
         }
         let ray = [centre[0] - p[0], centre[1] - p[1], centre[2] - p[2]];
         let len = (ray[0] * ray[0] + ray[1] * ray[1] + ray[2] * ray[2]).sqrt();
-        let cos = (nrm[0] * ray[0] + nrm[1] * ray[1] + nrm[2] * ray[2]) / len;
+        let cos = sign * (nrm[0] * ray[0] + nrm[1] * ray[1] + nrm[2] * ray[2]) / len;
         if cos.is_nan() || cos <= 1e-6 {
             continue;
         }
-        let pixel = buffer.index(u.round() as u32, v.round() as u32);
-        if z > buffer.depth[pixel] as f64 + tolerance {
+        let (pu, pv) = (u.round() as i64, v.round() as i64);
+        if z > buffer.depth[buffer.index(pu as u32, pv as u32)] as f64 + tolerance {
+            continue;
+        }
+        if opts.edge_margin > 0
+            && near_discontinuity(&buffer, pu, pv, z, tolerance, opts.edge_margin)
+        {
             continue;
         }
         out.observed[i] = true;
@@ -174,6 +187,49 @@ pub fn sample_view(
         out.colors[i] = image.bilinear(u, v);
     }
     out
+}
+
+/// +1 when the vertex normals point outwards (the mesh encloses a positive signed volume
+/// Σ p0 · (p1 × p2) / 6), −1 when the faces are wound inwards, so that the facing test works
+/// for either winding of a closed mesh. Cost: O(#F).
+pub fn outward_sign(mesh: &TriMesh) -> f64 {
+    let p = mesh.positions();
+    let volume: f64 = mesh
+        .triangles()
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|v| p[v as usize]);
+            a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+                + a[2] * (b[0] * c[1] - b[1] * c[0])
+        })
+        .sum();
+    if volume < 0.0 {
+        -1.0
+    } else {
+        1.0
+    }
+}
+
+/// Whether a pixel within `margin` pixels of (`pu`, `pv`) is empty or has a depth farther than
+/// `tolerance` from `z`: samples there mix the surface with the background or an occluder.
+fn near_discontinuity(
+    buffer: &DepthBuffer,
+    pu: i64,
+    pv: i64,
+    z: f64,
+    tolerance: f64,
+    margin: u32,
+) -> bool {
+    let m = margin as i64;
+    for j in (pv - m).max(0)..=(pv + m).min(buffer.height as i64 - 1) {
+        for i in (pu - m).max(0)..=(pu + m).min(buffer.width as i64 - 1) {
+            let d = buffer.depth[buffer.index(i as u32, j as u32)] as f64;
+            if !d.is_finite() || (d - z).abs() > tolerance {
+                return true;
+            }
+        }
+    }
+    false
 }
 
 /// Samples every view in parallel (rayon); `cameras[k]` goes with `images[k]`.
