@@ -13,6 +13,7 @@
 //! - [`render`]: pinhole cameras, z-buffer rasterization and shaded previews.
 //! - [`shapes`]: procedural meshes owned by the project (built-in defaults and test fixtures).
 //! - [`synthesis`]: symmetric texture synthesis from a patch database, Poisson-blended (§6.2).
+//! - [`texture`]: multi-view texture stitching with patches and a screened Poisson blend (§6.1).
 //!
 //! The library does no printing and, apart from the explicit readers and writers in
 //! [`mesh::io`], no file I/O. See `docs/architecture.md` for the map from modules to the paper.
@@ -29,6 +30,7 @@ pub mod segment;
 pub mod shapes;
 pub mod symmetry;
 pub mod synthesis;
+pub mod texture;
 pub mod timings;
 
 pub use error::MeshError;
