@@ -9,6 +9,7 @@
 //! - [`geodesic`]: fast-marching geodesic distances with front controls (paper §2.2, §3.2–3.3).
 //! - [`symmetry`]: bilateral symmetry maps: load, validate, derive from a mirror plane (§1.4).
 //! - [`segment`]: symmetric FPS, patches, uniform growing and metrics (§3–§5.1).
+//! - [`eval`]: the evaluation of §5: FPS-NS and LPB-GD baselines, grid runner, tables, plots.
 //! - [`poisson`]: cotangent Laplacian, face gradients, screened Poisson solver (§6).
 //! - [`render`]: pinhole cameras, z-buffer rasterization and shaded previews.
 //! - [`shapes`]: procedural meshes owned by the project (built-in defaults and test fixtures).
@@ -20,6 +21,7 @@
 
 pub mod color;
 pub mod error;
+pub mod eval;
 pub mod geodesic;
 pub mod mesh;
 pub mod poisson;

@@ -2,6 +2,7 @@
 //! geometric tools it stands on. A thin binary: argument parsing, progress, file I/O; every
 //! computation is a library call (see `docs/architecture.md`).
 
+mod eval;
 mod geodesic;
 mod info;
 mod segment;
@@ -28,6 +29,8 @@ enum Command {
     Segment(segment::Args),
     /// Compute fast-marching geodesic distances from one or more source vertices.
     Geodesic(geodesic::Args),
+    /// Run the paper's evaluation (Tables 1–2) over a dataset of meshes with symmetry maps.
+    Eval(eval::Args),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +39,7 @@ fn main() -> ExitCode {
         Command::Segment(args) => segment::run(args),
         Command::Info(args) => info::run(args),
         Command::Geodesic(args) => geodesic::run(args),
+        Command::Eval(args) => eval::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,60 @@
+//! Errors of the evaluation runner: a dataset that cannot be listed or read, named precisely.
+
+use crate::segment::SegmentError;
+use crate::symmetry::SymmetryError;
+use crate::MeshError;
+use std::path::PathBuf;
+
+/// Why an evaluation could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum EvalError {
+    /// A file or directory could not be read.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The path involved.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// The JSON manifest is malformed.
+    #[error("{}: {message}", path.display())]
+    Manifest {
+        /// The manifest file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// The dataset holds no mesh.
+    #[error("{}: no mesh files (.off, .obj, .ply, .stl) found", path.display())]
+    EmptyDataset {
+        /// The directory.
+        path: PathBuf,
+    },
+    /// A mesh file has no symmetry map beside it.
+    #[error("{}: its symmetry map {} does not exist", mesh.display(), sym.display())]
+    MissingSymmetry {
+        /// The mesh file.
+        mesh: PathBuf,
+        /// The map looked for.
+        sym: PathBuf,
+    },
+    /// A mesh could not be read.
+    #[error(transparent)]
+    Mesh(#[from] MeshError),
+    /// A symmetry map could not be read or does not fit its mesh.
+    #[error("{}: {source}", mesh.display())]
+    Symmetry {
+        /// The mesh file.
+        mesh: PathBuf,
+        /// The error.
+        source: SymmetryError,
+    },
+    /// A segmentation failed.
+    #[error("{}: {source}", mesh.display())]
+    Segment {
+        /// The mesh file.
+        mesh: PathBuf,
+        /// The error.
+        source: SegmentError,
+    },
+}
