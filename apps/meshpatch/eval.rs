@@ -1,10 +1,12 @@
 //! `meshpatch eval`: the paper's evaluation (§5, Tables 1–2) over a dataset of meshes with
-//! symmetry maps, written as `results.csv`, `tables.md` and PNG plots. The grid, the tables
+//! symmetry maps, written as `results.csv`, `tables.md` and PNG plots (`su_vs_m.png`, `growing_su.png`,
+//! `growing_ss.png`). The grid, the tables
 //! and the plots are library code (`meshpatch::eval`).
 
 use crate::common;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
+use meshpatch::eval::plots::{growing_curves, line_plot, su_vs_m_curves};
 use meshpatch::eval::{read_dataset, run_grid, tables_markdown, to_csv, GridOptions, Method};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -87,6 +89,18 @@ pub fn run(args: Args) -> Result<()> {
         rows.len()
     ));
     common::write_output(&out("tables.md"), md.as_bytes())?;
+    let plots = [
+        ("su_vs_m.png", su_vs_m_curves(&rows)),
+        ("growing_su.png", growing_curves(&rows, false)),
+        ("growing_ss.png", growing_curves(&rows, true)),
+    ];
+    for (file, curves) in plots {
+        if curves.is_empty() {
+            continue;
+        }
+        let image = line_plot(&curves, 800, 500).map_err(anyhow::Error::msg)?;
+        common::write_png(&out(file), &image)?;
+    }
     eprintln!(
         "meshpatch: {} rows in {wall:.1} s; wrote {}",
         rows.len(),

@@ -4,7 +4,8 @@
 //! - [`half`], [`fps_ns`]: FPS-NS, classical FPS on one half copied to the other (§5.2).
 //! - [`lpb`]: LPB-GD, patch growing by length of patch boundaries [HGLT09] (§5.3).
 //! - [`method`]: the methods' names; [`dataset`]: meshes and maps to run on.
-//! - [`grid`]: the grid runner (Tables 1–2 per mesh); [`tables`]: CSV and Markdown tables.
+//! - [`grid`]: the grid runner (Tables 1–2 per mesh); [`tables`]: CSV and Markdown tables;
+//!   [`plots`]: PNG curves.
 
 pub mod dataset;
 pub mod error;
@@ -13,6 +14,7 @@ pub mod grid;
 pub mod half;
 pub mod lpb;
 pub mod method;
+pub mod plots;
 pub mod tables;
 
 pub use dataset::{read_dataset, Entry};
