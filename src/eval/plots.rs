@@ -112,7 +112,7 @@ pub fn line_plot(curves: &[Curve], width: u32, height: u32) -> Result<RgbImage, 
     for k in 0..=5 {
         let y = y1 * k as f64 / 5.0;
         let text = format_tick(y);
-        let w = text_width(&text) as i64;
+        let w = text_width(&text);
         write_text(
             &mut img,
             &text,
