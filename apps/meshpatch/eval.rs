@@ -7,7 +7,8 @@ use crate::common;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use meshpatch::eval::plots::{growing_curves, line_plot, su_vs_m_curves};
-use meshpatch::eval::{read_dataset, run_grid, tables_markdown, to_csv, GridOptions, Method};
+use meshpatch::eval::tables::from_csv;
+use meshpatch::eval::{read_dataset, run_grid, tables_markdown, to_csv, GridOptions, Method, Row};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -16,7 +17,8 @@ use std::time::Instant;
 pub struct Args {
     /// Dataset: a directory in TOSCA layout (`cat7.off` uses `cat0.sym.txt`) or a JSON
     /// manifest `[{"mesh": ..., "sym": ...}]`.
-    dataset: PathBuf,
+    #[arg(required_unless_present = "from_csv")]
+    dataset: Option<PathBuf>,
     /// Numbers of patches M of Table 1.
     #[arg(
         short = 'M',
@@ -48,6 +50,9 @@ pub struct Args {
     /// Relative size tolerance of the LPB-GD search.
     #[arg(long, default_value_t = 0.01)]
     lpb_tolerance: f64,
+    /// Rebuild `tables.md` and the plots from this `results.csv` instead of running the grid.
+    #[arg(long)]
+    from_csv: Option<PathBuf>,
     /// Output directory (created if needed).
     #[arg(short, long, default_value = "evaluation")]
     output: PathBuf,
@@ -55,7 +60,14 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
-    let entries = read_dataset(&args.dataset)?;
+    if let Some(csv) = &args.from_csv {
+        let text = std::fs::read_to_string(csv)
+            .with_context(|| format!("cannot read {}", csv.display()))?;
+        let rows = from_csv(&text).map_err(|e| anyhow::anyhow!("{}: {e}", csv.display()))?;
+        return write_tables_and_plots(&args, &rows, None);
+    }
+    let dataset = args.dataset.clone().unwrap_or_default();
+    let entries = read_dataset(&dataset)?;
     let opts = GridOptions {
         patch_counts: args.patches.clone(),
         overlaps: args.overlap.clone(),
@@ -67,7 +79,7 @@ pub fn run(args: Args) -> Result<()> {
     eprintln!(
         "meshpatch: evaluating {} meshes of {}",
         entries.len(),
-        args.dataset.display()
+        dataset.display()
     );
     let bar = ProgressBar::new(entries.len() as u64);
     let style = ProgressStyle::with_template("meshes [{bar:40}] {pos}/{len} {elapsed}")
@@ -80,19 +92,30 @@ pub fn run(args: Args) -> Result<()> {
     let wall = start.elapsed().as_secs_f64();
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("cannot create {}", args.output.display()))?;
+    common::write_output(&args.output.join("results.csv"), to_csv(&rows).as_bytes())?;
+    write_tables_and_plots(&args, &rows, Some(wall))?;
+    eprintln!(
+        "meshpatch: {} rows in {wall:.1} s; wrote {}",
+        rows.len(),
+        args.output.display()
+    );
+    Ok(())
+}
+
+/// Writes `tables.md` (with the wall time when known) and the PNG plots.
+fn write_tables_and_plots(args: &Args, rows: &[Row], wall: Option<f64>) -> Result<()> {
+    std::fs::create_dir_all(&args.output)
+        .with_context(|| format!("cannot create {}", args.output.display()))?;
     let out = |f: &str| args.output.join(f);
-    common::write_output(&out("results.csv"), to_csv(&rows).as_bytes())?;
-    let mut md = tables_markdown(&rows);
-    md.push_str(&format!(
-        "\n{} meshes, {} rows, wall time {wall:.1} s.\n",
-        entries.len(),
-        rows.len()
-    ));
+    let mut md = tables_markdown(rows);
+    if let Some(wall) = wall {
+        md.push_str(&format!("\n{} rows, wall time {wall:.1} s.\n", rows.len()));
+    }
     common::write_output(&out("tables.md"), md.as_bytes())?;
     let plots = [
-        ("su_vs_m.png", su_vs_m_curves(&rows)),
-        ("growing_su.png", growing_curves(&rows, false)),
-        ("growing_ss.png", growing_curves(&rows, true)),
+        ("su_vs_m.png", su_vs_m_curves(rows)),
+        ("growing_su.png", growing_curves(rows, false)),
+        ("growing_ss.png", growing_curves(rows, true)),
     ];
     for (file, curves) in plots {
         if curves.is_empty() {
@@ -101,10 +124,5 @@ pub fn run(args: Args) -> Result<()> {
         let image = line_plot(&curves, 800, 500).map_err(anyhow::Error::msg)?;
         common::write_png(&out(file), &image)?;
     }
-    eprintln!(
-        "meshpatch: {} rows in {wall:.1} s; wrote {}",
-        rows.len(),
-        args.output.display()
-    );
     Ok(())
 }

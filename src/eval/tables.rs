@@ -66,6 +66,43 @@ pub fn to_csv(rows: &[Row]) -> String {
     s
 }
 
+/// Parses the text written by [`to_csv`] back into rows (SU and SS back to fractions, an
+/// empty SS to NaN), so tables and plots can be rebuilt without rerunning. Errors: a line with
+/// the wrong number of fields or a malformed number, named by its 1-based line.
+pub fn from_csv(text: &str) -> Result<Vec<Row>, String> {
+    let mut rows = Vec::new();
+    for (k, line) in text.lines().enumerate().skip(1) {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let f: Vec<&str> = line.split(',').collect();
+        let bad = |what: &str| format!("line {}: bad {what} in '{line}'", k + 1);
+        if f.len() != 11 {
+            return Err(bad("field count"));
+        }
+        let num = |i: usize, what: &str| f[i].parse::<f64>().map_err(|_| bad(what));
+        let int = |i: usize, what: &str| f[i].parse::<usize>().map_err(|_| bad(what));
+        rows.push(Row {
+            mesh: f[0].to_string(),
+            object: f[1].to_string(),
+            method: f[2].to_string(),
+            m: int(3, "M")?,
+            patches: int(4, "patches")?,
+            sigma: num(5, "sigma")?,
+            su: num(6, "SU")? / 100.0,
+            ss: if f[7].is_empty() {
+                f64::NAN
+            } else {
+                num(7, "SS")? / 100.0
+            },
+            time_s: num(8, "time")?,
+            fronts: int(9, "fronts")?,
+            visited: int(10, "visited")?,
+        });
+    }
+    Ok(rows)
+}
+
 /// Mean SU and SS (fractions) over the rows of `method` at (`m`, `sigma`), restricted to
 /// `object` when given, and the number of meshes averaged; `None` when there is none.
 pub fn mean_of(
@@ -275,6 +312,10 @@ mod tests {
             "cat0,cat,fps-sa,100,100,0,2.000000,0.000000,0.5000,3,10"
         );
         assert!(lines[3].contains(",5.000000,,"), "{}", lines[3]);
+        let back = from_csv(&csv).unwrap();
+        assert_eq!(back.len(), 5);
+        assert!((back[3].su - 0.03).abs() < 1e-12 && back[2].ss.is_nan());
+        assert!(from_csv("h\na,b\n").unwrap_err().contains("line 2"));
     }
 
     #[test]
