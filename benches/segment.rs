@@ -1,0 +1,190 @@
+//! Segmentation benchmark (paper §3–4): the whole symmetric pipeline (`segment::segment`, M =
+//! 100, σ = 0.2, DPC-SA) on the TOSCA cat0 and horse0 meshes with their symmetry maps, timed per
+//! stage and compared with one single-source full-mesh fast marching measured in the same run,
+//! and the naive reference sampling (`FpsMode::Naive`, full maps and every pairwise distance).
+//! Prints Markdown tables.
+//!
+//! Run with `cargo bench --bench segment`. `MESHPATCH_BENCH_NO_NAIVE=1` skips the naive runs
+//! (minutes); `MESHPATCH_BENCH_NAIVE=horse0` runs the naive reference on that mesh only.
+
+use meshpatch::geodesic::{fast_marching, FmmGeometry, FmmOptions, Source, Workspace};
+use meshpatch::mesh::io::read_mesh;
+use meshpatch::segment::{segment, FpsMode, SegmentOptions, Segmentation};
+use meshpatch::symmetry::read_symmetry_for;
+use meshpatch::TriMesh;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Runs of the fast pipeline per mesh (the median is reported).
+const PIPELINE_RUNS: usize = 7;
+/// Runs of the single-source fast marching per mesh (the median is reported).
+const FMM_RUNS: usize = 21;
+const STAGES: [&str; 5] = ["geometry", "sampling", "patches", "growing", "metrics"];
+
+fn shared(rel: &str) -> Option<PathBuf> {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data")
+        .join(rel);
+    p.exists().then_some(p)
+}
+
+fn load(name: &str) -> Option<(TriMesh, Vec<u32>)> {
+    let mesh = read_mesh(&shared(&format!("tosca/{name}.off"))?).ok()?.mesh;
+    let sym = shared(&format!("tosca/{name}.sym.txt"))?;
+    let map = read_symmetry_for(&sym, false, &mesh).ok()?;
+    Some((mesh, map.into_vec()))
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Median ms of a full-mesh fast marching from vertex 0 (geometry and workspace built once).
+fn fmm_ms(mesh: &TriMesh) -> f64 {
+    let geom = FmmGeometry::new(mesh);
+    let mut ws = Workspace::new(mesh.n_vertices());
+    let (src, opts) = ([Source::at(0)], FmmOptions::default());
+    let mut run = || {
+        let t = Instant::now();
+        let _ = fast_marching(mesh, &geom, &src, &opts, &mut ws);
+        t.elapsed().as_secs_f64() * 1e3
+    };
+    for _ in 0..3 {
+        run();
+    }
+    median((0..FMM_RUNS).map(|_| run()).collect())
+}
+
+fn stage_ms(seg: &Segmentation, stage: &str) -> f64 {
+    seg.timings
+        .stages()
+        .iter()
+        .find(|(s, _)| s == stage)
+        .map_or(0.0, |(_, t)| t * 1e3)
+}
+
+fn total_ms(seg: &Segmentation) -> f64 {
+    seg.timings.stages().iter().map(|(_, t)| t * 1e3).sum()
+}
+
+fn run(mesh: &TriMesh, partner: &[u32], mode: FpsMode) -> Segmentation {
+    let opts = SegmentOptions {
+        n_patches: 100,
+        overlap: 0.2,
+        mode,
+        ..SegmentOptions::default()
+    };
+    match segment(mesh, partner, &opts, &|_| {}) {
+        Ok(s) => s,
+        Err(e) => panic!("segmentation failed: {e}"),
+    }
+}
+
+/// One mesh's measurements.
+struct Row {
+    name: String,
+    n: usize,
+    fmm: f64,
+    stages: Vec<f64>,
+    total: f64,
+    seg: Segmentation,
+    naive: Option<(f64, f64)>,
+}
+
+fn measure(name: &str, naive: bool) -> Option<Row> {
+    let (mesh, partner) = load(name)?;
+    let fmm = fmm_ms(&mesh);
+    let runs: Vec<Segmentation> = (0..PIPELINE_RUNS)
+        .map(|_| run(&mesh, &partner, FpsMode::Fast))
+        .collect();
+    let stages = STAGES
+        .iter()
+        .map(|s| median(runs.iter().map(|r| stage_ms(r, s)).collect()))
+        .collect();
+    let total = median(runs.iter().map(total_ms).collect());
+    let naive = naive.then(|| {
+        let seg = run(&mesh, &partner, FpsMode::Naive);
+        assert_eq!(seg.sampling.centres, runs[0].sampling.centres);
+        (stage_ms(&seg, "sampling"), total_ms(&seg))
+    });
+    let seg = runs.into_iter().next()?;
+    Some(Row {
+        name: name.to_string(),
+        n: mesh.n_vertices(),
+        fmm,
+        stages,
+        total,
+        seg,
+        naive,
+    })
+}
+
+fn print_tables(rows: &[Row]) {
+    println!("| mesh | #V | total ms | geometry | sampling | patches | growing | metrics | 1 FMM ms | FMM-equivalents |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for r in rows {
+        let s: Vec<String> = r.stages.iter().map(|t| format!("{t:.1}")).collect();
+        println!(
+            "| tosca/{} | {} | {:.1} | {} | {:.2} | {:.1} |",
+            r.name,
+            r.n,
+            r.total,
+            s.join(" | "),
+            r.fmm,
+            r.total / r.fmm
+        );
+    }
+    println!();
+    println!("| mesh | sampling fronts | sampling visited | pairwise fronts | pairwise visited | D̃0 exact / abandoned | growing fronts | growing visited |");
+    println!("|---|---|---|---|---|---|---|---|");
+    for r in rows {
+        let st = &r.seg.sampling.stats;
+        let g = &r.seg.grown.stats;
+        println!(
+            "| tosca/{} | {} | {} | {} | {} | {} / {} | {} | {} |",
+            r.name,
+            st.sampling.fronts,
+            st.sampling.visited,
+            st.pairwise.fronts,
+            st.pairwise.visited,
+            st.pairwise_counts.exact,
+            st.pairwise_counts.abandoned,
+            g.fronts,
+            g.visited
+        );
+    }
+    println!();
+    println!("| mesh | naive sampling ms | fast sampling ms | sampling speed-up | naive total ms | fast total ms | total speed-up |");
+    println!("|---|---|---|---|---|---|---|");
+    for r in rows {
+        let Some((ns, nt)) = r.naive else { continue };
+        println!(
+            "| tosca/{} | {:.0} | {:.1} | {:.0}× | {:.0} | {:.1} | {:.0}× |",
+            r.name,
+            ns,
+            r.stages[1],
+            ns / r.stages[1],
+            nt,
+            r.total,
+            nt / r.total
+        );
+    }
+}
+
+fn main() {
+    let skip_naive = std::env::var_os("MESHPATCH_BENCH_NO_NAIVE").is_some();
+    let naive_only = std::env::var("MESHPATCH_BENCH_NAIVE").ok();
+    let rows: Vec<Row> = ["horse0", "cat0"]
+        .iter()
+        .filter_map(|&name| {
+            let naive = !skip_naive && naive_only.as_deref().map_or(true, |n| n == name);
+            let row = measure(name, naive);
+            if row.is_none() {
+                eprintln!("segment bench: tosca/{name} not found, skipped");
+            }
+            row
+        })
+        .collect();
+    print_tables(&rows);
+}
