@@ -18,6 +18,7 @@ use crate::mesh::TriMesh;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 /// Which distance projects neighbouring vertices into a patch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
@@ -63,12 +64,16 @@ pub struct Grown {
     pub stats: FrontStats,
 }
 
-/// Per-thread buffers: two workspaces and two vertex flags.
+/// Per-worker buffers: two workspaces, two vertex flags, a source list, and the worker's share
+/// of the results (overlap memberships and front counts), which are order-independent.
 struct Buffers {
     ws1: Workspace,
     ws2: Workspace,
     mask: Vec<bool>,
     in_target: Vec<bool>,
+    sources: Vec<Source>,
+    pairs: Vec<(u32, u32)>,
+    stats: FrontStats,
 }
 
 impl Buffers {
@@ -78,8 +83,45 @@ impl Buffers {
             ws2: Workspace::new(n),
             mask: vec![false; n],
             in_target: vec![false; n],
+            sources: Vec::new(),
+            pairs: Vec::new(),
+            stats: FrontStats::default(),
         }
     }
+}
+
+/// Runs `task(buffers, k)` for k in 0..`n_tasks` on the rayon pool with one [`Buffers`] per
+/// worker (taken from `pool`, or built for `n` vertices, and returned to it), handing out tasks
+/// dynamically. Returns the results in task order, or the first error.
+fn par_tasks<T: Send>(
+    n_tasks: usize,
+    n: usize,
+    pool: &Mutex<Vec<Buffers>>,
+    task: impl Fn(&mut Buffers, usize) -> Result<T, GeodesicError> + Sync,
+) -> Result<Vec<T>, GeodesicError> {
+    let next = AtomicUsize::new(0);
+    let workers = rayon::current_num_threads().clamp(1, n_tasks.max(1));
+    let lock = || pool.lock().unwrap_or_else(|e| e.into_inner());
+    let chunks: Vec<Vec<(usize, Result<T, GeodesicError>)>> = (0..workers)
+        .into_par_iter()
+        .map(|_| {
+            let mut buf = lock().pop().unwrap_or_else(|| Buffers::new(n));
+            let mut done = Vec::new();
+            loop {
+                let k = next.fetch_add(1, Ordering::Relaxed);
+                if k >= n_tasks {
+                    break;
+                }
+                done.push((k, task(&mut buf, k)));
+            }
+            lock().push(buf);
+            done
+        })
+        .collect();
+    let mut results: Vec<(usize, Result<T, GeodesicError>)> =
+        chunks.into_iter().flatten().collect();
+    results.sort_unstable_by_key(|r| r.0);
+    results.into_iter().map(|r| r.1).collect()
 }
 
 struct Ctx<'a> {
@@ -129,45 +171,34 @@ pub fn grow_patches(
     let done = AtomicUsize::new(0);
     let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
     let n = mesh.n_vertices();
-    let computed: Vec<(f64, FrontStats)> = threshold_tasks
-        .par_iter()
-        .map_init(
-            || Buffers::new(n),
-            |buf, &e| {
-                let r = ctx.threshold(edges[e], buf);
-                tick();
-                r
-            },
-        )
-        .collect::<Result<_, GeodesicError>>()?;
-    let mut stats = FrontStats::default();
+    let pool = Mutex::new(Vec::new());
+    let computed = par_tasks(threshold_tasks.len(), n, &pool, |buf, k| {
+        let r = ctx.threshold(edges[threshold_tasks[k]], buf);
+        tick();
+        r
+    })?;
     let mut thresholds = vec![f64::NAN; edges.len()];
-    for (&e, &(d, s)) in threshold_tasks.iter().zip(&computed) {
-        stats.add(s);
+    for (&e, &d) in threshold_tasks.iter().zip(&computed) {
         for o in orbit(patches, edges[e], sym, true) {
             if let Some(k) = edge_index(patches, o) {
                 thresholds[k] = d;
             }
         }
     }
-    let grown: Vec<(Vec<(u32, u32)>, FrontStats)> = overlap_tasks
-        .par_iter()
-        .map_init(
-            || Buffers::new(n),
-            |buf, &e| {
-                let r = ctx.overlap(edges[e], thresholds[e], buf);
-                tick();
-                r
-            },
-        )
-        .collect::<Result<_, GeodesicError>>()?;
+    par_tasks(overlap_tasks.len(), n, &pool, |buf, k| {
+        let e = overlap_tasks[k];
+        let r = ctx.overlap(edges[e], thresholds[e], buf);
+        tick();
+        r
+    })?;
     let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(patches.members.total() * 2);
     for (m, set) in patches.members.iter().enumerate() {
         pairs.extend(set.iter().map(|&v| (m as u32, v)));
     }
-    for (p, s) in grown {
-        stats.add(s);
-        pairs.extend(p);
+    let mut stats = FrontStats::default();
+    for buf in pool.into_inner().unwrap_or_else(|e| e.into_inner()) {
+        stats.add(buf.stats);
+        pairs.extend(buf.pairs);
     }
     Ok(Grown {
         thresholds,
@@ -250,29 +281,28 @@ impl Ctx<'_> {
         marcher.point_to_point(cm, cn, &self.base(), &mut buf.ws1)
     }
 
-    /// Threshold d̃_mn (eq 8) for the dual edge (m, n).
-    fn threshold(
-        &self,
-        (m, n): (u32, u32),
-        buf: &mut Buffers,
-    ) -> Result<(f64, FrontStats), GeodesicError> {
+    /// Threshold d̃_mn (eq 8) for the dual edge (m, n); the fronts are counted in `buf.stats`.
+    fn threshold(&self, (m, n): (u32, u32), buf: &mut Buffers) -> Result<f64, GeodesicError> {
         let mut marcher = Marcher::new(self.mesh, self.geom);
-        let a = self.centre_distance(m, n, buf, &mut marcher)?;
-        let d = if self.opts.distance == GrowingDistance::Geodesic {
-            a
-        } else {
-            let (pm, pn) = (
-                self.patches.pair_of[m as usize],
-                self.patches.pair_of[n as usize],
-            );
-            let b = if (pm, pn) == (m, n) || (pm, pn) == (n, m) {
-                a
-            } else {
-                self.centre_distance(pm, pn, buf, &mut marcher)?
-            };
-            (a * a + b * b).sqrt()
+        let a = self.centre_distance(m, n, buf, &mut marcher);
+        let d = match a {
+            Ok(a) if self.opts.distance == GrowingDistance::Geodesic => Ok(a),
+            Ok(a) => {
+                let (pm, pn) = (
+                    self.patches.pair_of[m as usize],
+                    self.patches.pair_of[n as usize],
+                );
+                if (pm, pn) == (m, n) || (pm, pn) == (n, m) {
+                    Ok((a * a + a * a).sqrt())
+                } else {
+                    self.centre_distance(pm, pn, buf, &mut marcher)
+                        .map(|b| (a * a + b * b).sqrt())
+                }
+            }
+            Err(e) => Err(e),
         };
-        Ok((self.opts.overlap * d, marcher.stats))
+        buf.stats.add(marcher.stats);
+        Ok(self.opts.overlap * d?)
     }
 
     /// Distances from the side of P_m facing P_n, inside that side and P_n, capped at `cap`,
@@ -289,22 +319,21 @@ impl Ctx<'_> {
         let members = &self.patches.members;
         let target = members.set(n as usize);
         set_flags(&mut buf.in_target, target, true);
-        let sources: Vec<Source> = members
-            .set(m as usize)
-            .iter()
-            .filter(|&&v| {
-                buf.in_target[v as usize]
-                    || self
-                        .mesh
-                        .vertex_neighbors(v)
-                        .iter()
-                        .any(|&w| buf.in_target[w as usize])
-            })
-            .map(|&v| Source::at(v))
-            .collect();
+        buf.sources.clear();
+        for &v in members.set(m as usize) {
+            let facing = buf.in_target[v as usize]
+                || self
+                    .mesh
+                    .vertex_neighbors(v)
+                    .iter()
+                    .any(|&w| buf.in_target[w as usize]);
+            if facing {
+                buf.sources.push(Source::at(v));
+            }
+        }
         set_flags(&mut buf.in_target, target, false);
         set_flags(&mut buf.mask, target, true);
-        for s in &sources {
+        for s in &buf.sources {
             buf.mask[s.vertex as usize] = true;
         }
         let opts = FmmOptions {
@@ -313,34 +342,42 @@ impl Ctx<'_> {
             ..self.base()
         };
         let ws = if second { &mut buf.ws2 } else { &mut buf.ws1 };
-        let r = marcher.run(&sources, &opts, ws);
+        let r = marcher.run(&buf.sources, &opts, ws);
         set_flags(&mut buf.mask, target, false);
-        for s in &sources {
+        for s in &buf.sources {
             buf.mask[s.vertex as usize] = false;
         }
         r
     }
 
-    /// Overlap O_mn (eq 9) as (patch, vertex) memberships for m and, when symmetric, for m'.
+    /// Overlap O_mn (eq 9): appends the (patch, vertex) memberships for m and, when symmetric,
+    /// for m' to `buf.pairs`, and counts the fronts in `buf.stats`.
     fn overlap(
         &self,
         (m, n): (u32, u32),
         cap: f64,
         buf: &mut Buffers,
-    ) -> Result<(Vec<(u32, u32)>, FrontStats), GeodesicError> {
+    ) -> Result<(), GeodesicError> {
         let mut marcher = Marcher::new(self.mesh, self.geom);
-        let mut out = Vec::new();
-        self.fronts_from_patch(m, n, cap, false, buf, &mut marcher)?;
+        let r = self.overlap_fronts((m, n), cap, buf, &mut marcher);
+        buf.stats.add(marcher.stats);
+        r
+    }
+
+    fn overlap_fronts(
+        &self,
+        (m, n): (u32, u32),
+        cap: f64,
+        buf: &mut Buffers,
+        marcher: &mut Marcher,
+    ) -> Result<(), GeodesicError> {
+        self.fronts_from_patch(m, n, cap, false, buf, marcher)?;
         let target = self.patches.members.set(n as usize);
         if self.opts.distance == GrowingDistance::Geodesic {
             let a = buf.ws1.distances();
-            out.extend(
-                target
-                    .iter()
-                    .filter(|&&i| a[i as usize] <= cap)
-                    .map(|&i| (m, i)),
-            );
-            return Ok((out, marcher.stats));
+            let inside = target.iter().filter(|&&i| a[i as usize] <= cap);
+            buf.pairs.extend(inside.map(|&i| (m, i)));
+            return Ok(());
         }
         let (pm, pn) = (
             self.patches.pair_of[m as usize],
@@ -348,7 +385,7 @@ impl Ctx<'_> {
         );
         let mirrored = (pm, pn) != (m, n);
         if mirrored {
-            self.fronts_from_patch(pm, pn, cap, true, buf, &mut marcher)?;
+            self.fronts_from_patch(pm, pn, cap, true, buf, marcher)?;
         }
         let a = buf.ws1.distances();
         let b = if mirrored { buf.ws2.distances() } else { a };
@@ -356,13 +393,13 @@ impl Ctx<'_> {
             let ip = self.partner[i as usize];
             let (x, y) = (a[i as usize], b[ip as usize]);
             if (x * x + y * y).sqrt() <= cap {
-                out.push((m, i));
+                buf.pairs.push((m, i));
                 if mirrored {
-                    out.push((pm, ip));
+                    buf.pairs.push((pm, ip));
                 }
             }
         }
-        Ok((out, marcher.stats))
+        Ok(())
     }
 }
 

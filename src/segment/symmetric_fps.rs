@@ -183,13 +183,13 @@ struct Fps<'a> {
     margin: f64,
     dl: Vec<f64>,
     bound: Vec<f64>,
-    bound2: Vec<f64>,
     label: Vec<u32>,
     shared: Vec<bool>,
     centres: Vec<u32>,
     pair_of: Vec<u32>,
     pairwise: Pairwise<'a>,
     sampler: Marcher<'a>,
+    sampler2: Marcher<'a>,
     pair_marcher: Marcher<'a>,
     ws1: Workspace,
     ws2: Workspace,
@@ -213,13 +213,13 @@ impl<'a> Fps<'a> {
             margin: 2.0 * longest,
             dl: vec![f64::INFINITY; n],
             bound: vec![f64::INFINITY; n],
-            bound2: vec![0.0; n],
             label: vec![NONE; n],
             shared: vec![false; n],
             centres: Vec::new(),
             pair_of: Vec::new(),
             pairwise: Pairwise::new(partner, mesh.positions(), 2.0 * mean_edge),
             sampler: Marcher::new(mesh, geom),
+            sampler2: Marcher::new(mesh, geom),
             pair_marcher: Marcher::new(mesh, geom),
             ws1: Workspace::new(n),
             ws2: Workspace::new(n),
@@ -386,45 +386,22 @@ impl<'a> Fps<'a> {
     }
 
     /// Runs the front from s into `ws1` and, for a proper pair, the front from s' into `ws2`,
-    /// confined in fast mode (§3.2).
+    /// both at once (`rayon::join`). In fast mode both are confined by the bound D̃_l + h
+    /// (§3.2): a vertex farther than that from s (or s') cannot lower D̃_l through it.
     fn run_fronts(&mut self, s: u32, t: u32) -> Result<(), SegmentError> {
-        let fast = self.mode == FpsMode::Fast;
         let opts = FmmOptions {
-            upper_bound: fast.then_some(&self.bound[..]),
+            upper_bound: (self.mode == FpsMode::Fast).then_some(&self.bound[..]),
             ..self.base
         };
-        self.sampler.run(&[Source::at(s)], &opts, &mut self.ws1)?;
-        if s == t {
-            return Ok(());
-        }
-        if fast {
-            self.set_second_bound(true);
-        }
-        let opts = FmmOptions {
-            upper_bound: fast.then_some(&self.bound2[..]),
-            ..self.base
-        };
-        self.sampler.run(&[Source::at(t)], &opts, &mut self.ws2)?;
-        if fast {
-            self.set_second_bound(false);
-        }
+        let (first, second) = (&mut self.sampler, &mut self.sampler2);
+        let (ws1, ws2) = (&mut self.ws1, &mut self.ws2);
+        let (r1, r2) = rayon::join(
+            || first.run(&[Source::at(s)], &opts, ws1),
+            || (s != t).then(|| second.run(&[Source::at(t)], &opts, ws2)),
+        );
+        r1?;
+        r2.transpose()?;
         Ok(())
-    }
-
-    /// Sets (or clears back to 0) the bound of the second front on the mirror of the first
-    /// front's vertices: b(i') must stay below √((D̃_l(i') + h)² − a(i)²).
-    fn set_second_bound(&mut self, set: bool) {
-        let a = self.ws1.distances();
-        for &v in self.ws1.frozen() {
-            let q = self.partner[v as usize] as usize;
-            self.bound2[q] = if set {
-                let cap = self.dl[q] + self.margin;
-                let av = a[v as usize];
-                (cap * cap - av * av).max(0.0).sqrt()
-            } else {
-                0.0
-            };
-        }
     }
 
     /// Lowers D̃_l(i) to the distance to the new pair if smaller (eq 6), relabelling i.
@@ -451,7 +428,10 @@ impl<'a> Fps<'a> {
             distance: self.dl,
             random_start,
             stats: FpsStats {
-                sampling: self.sampler.stats,
+                sampling: FrontStats {
+                    fronts: self.sampler.stats.fronts + self.sampler2.stats.fronts,
+                    visited: self.sampler.stats.visited + self.sampler2.stats.visited,
+                },
                 pairwise: self.pair_marcher.stats,
                 pairwise_counts: self.pairwise.stats,
             },
