@@ -12,8 +12,9 @@
 //! Each vertex keeps an interval [lo, hi] that contains D̃0; it is exact when lo = hi. The
 //! intervals only shrink, so they stay valid as D̃_l decreases over the iterations.
 
-use super::fronts::Marcher;
-use crate::geodesic::{FmmOptions, GeodesicError, Workspace};
+use super::fronts::{FrontStats, Marcher};
+use crate::geodesic::{FmmOptions, GeodesicError, Source, Workspace};
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// Relative widening of the propagated bounds, covering the fast-marching error.
@@ -28,21 +29,94 @@ pub struct PairwiseStats {
     pub abandoned: usize,
 }
 
+/// What the two fronts of one candidate found.
+#[derive(Debug, Clone, Copy)]
+enum Outcome {
+    /// A = D(i, i') and B = D(i', i), both below the caps.
+    Exact(f64, f64),
+    /// D̃0 ≥ the value (≥ D̃_l(i)): the fronts were abandoned.
+    Abandoned(f64),
+}
+
+/// One pairwise computation of a batch: the candidate i, its partner j, D̃_l(i), the
+/// workspaces of its two fronts and what they found.
+struct Slot {
+    i: u32,
+    j: u32,
+    dl: f64,
+    ws_a: Workspace,
+    ws_b: Workspace,
+    stats: FrontStats,
+    outcome: Result<Outcome, GeodesicError>,
+}
+
+impl Slot {
+    fn new(n: usize) -> Slot {
+        Slot {
+            i: 0,
+            j: 0,
+            dl: 0.0,
+            ws_a: Workspace::new(n),
+            ws_b: Workspace::new(n),
+            stats: FrontStats::default(),
+            outcome: Ok(Outcome::Abandoned(0.0)),
+        }
+    }
+
+    /// Runs the front from i to i' capped at D̃_l(i), then (unless abandoned) the front from
+    /// i' to i capped at √(D̃_l² − A²) (§3.3).
+    fn run(&mut self, template: &Marcher, base: &FmmOptions) {
+        let mut marcher = Marcher::new(template.mesh, template.geom);
+        self.outcome = self.fronts(&mut marcher, base);
+        self.stats = marcher.stats;
+    }
+
+    fn fronts(
+        &mut self,
+        marcher: &mut Marcher,
+        base: &FmmOptions,
+    ) -> Result<Outcome, GeodesicError> {
+        let (i, j, dl) = (self.i, self.j, self.dl);
+        let capped = FmmOptions {
+            max_distance: dl,
+            ..*base
+        };
+        let a = marcher.point_to_point(i, j, &capped, &mut self.ws_a)?;
+        if a >= dl {
+            return Ok(Outcome::Abandoned(if a.is_finite() { a } else { dl }));
+        }
+        let capped = FmmOptions {
+            max_distance: (dl * dl - a * a).max(0.0).sqrt(),
+            ..*base
+        };
+        let b = marcher.point_to_point(j, i, &capped, &mut self.ws_b)?;
+        if !b.is_finite() {
+            return Ok(Outcome::Abandoned(dl));
+        }
+        Ok(Outcome::Exact(a, b))
+    }
+}
+
 /// Bounds [lo, hi] of D̃0 per vertex (#V), and the buffers of its fronts.
 pub(crate) struct Pairwise<'a> {
     partner: &'a [u32],
     lo: Vec<f64>,
     hi: Vec<f64>,
     slack: f64,
-    ws_a: Workspace,
-    ws_b: Workspace,
+    slots: Vec<Slot>,
     pub stats: PairwiseStats,
 }
 
 impl<'a> Pairwise<'a> {
     /// Self-symmetric vertices get D̃0 = +inf exactly (eq 4); the others start from the
-    /// Euclidean lower bound. `slack` (mesh units) widens propagated bounds.
-    pub fn new(partner: &'a [u32], positions: &'a [[f64; 3]], slack: f64) -> Pairwise<'a> {
+    /// Euclidean lower bound. `slack` (mesh units) widens propagated bounds. `batch`: how
+    /// many candidates [`Pairwise::exact_criteria`] resolves at once (in parallel).
+    pub fn new(
+        partner: &'a [u32],
+        positions: &'a [[f64; 3]],
+        slack: f64,
+        batch: usize,
+    ) -> Pairwise<'a> {
         let n = partner.len();
         let mut lo = vec![0.0; n];
         let hi = vec![f64::INFINITY; n];
@@ -58,10 +132,14 @@ impl<'a> Pairwise<'a> {
             lo,
             hi,
             slack,
-            ws_a: Workspace::new(n),
-            ws_b: Workspace::new(n),
+            slots: (0..batch.max(1)).map(|_| Slot::new(n)).collect(),
             stats: PairwiseStats::default(),
         }
+    }
+
+    /// How many candidates one call of [`Pairwise::exact_criteria`] takes.
+    pub fn batch(&self) -> usize {
+        self.slots.len()
     }
 
     /// Upper bound of the FPS criterion min{D̃0(i), D̃_l(i)} (eq 5) from what is known, and
@@ -88,43 +166,50 @@ impl<'a> Pairwise<'a> {
         }
     }
 
-    /// The exact criterion min{D̃0(i), D̃_l(i)} for vertex `i` with partner `j`, computing
-    /// D̃0(i) = √(D(i,i')² + D(i',i)²) only as far as needed (§3.3). D̃0(i') = D̃0(i), so both
-    /// entries are filled. Two fronts at most, each stopped at the partner and capped by dl;
-    /// their values bound D̃0 at the vertices they reached.
-    pub fn exact_criterion(
+    /// The exact criteria min{D̃0(i), D̃_l(i)} (eq 5) of the candidates `(i, D̃_l(i))` (at
+    /// most [`Pairwise::batch`] of them, none exact yet), written to `out` in order. Each
+    /// computes D̃0(i) = √(D(i,i')² + D(i',i)²) only as far as needed (§3.3), with two fronts
+    /// at most, each stopped at the partner and capped by D̃_l; the candidates run in
+    /// parallel, and their results are applied in order: D̃0(i') = D̃0(i) is recorded for
+    /// both, and the fronts' values bound D̃0 at the vertices they reached.
+    pub fn exact_criteria(
         &mut self,
-        i: u32,
-        j: u32,
-        dl: f64,
+        candidates: &[(u32, f64)],
         marcher: &mut Marcher,
         base: &FmmOptions,
-    ) -> Result<f64, GeodesicError> {
-        let (bound, exact) = self.criterion_bound(i as usize, dl);
-        if exact {
-            return Ok(bound);
+        out: &mut Vec<f64>,
+    ) -> Result<(), GeodesicError> {
+        let used = candidates.len().min(self.slots.len());
+        for (slot, &(i, dl)) in self.slots.iter_mut().zip(candidates) {
+            (slot.i, slot.j, slot.dl) = (i, self.partner[i as usize], dl);
         }
-        let capped = FmmOptions {
-            max_distance: dl,
-            ..*base
-        };
-        let a = marcher.point_to_point(i, j, &capped, &mut self.ws_a)?;
-        if a >= dl {
-            return Ok(self.abandon(i, j, if a.is_finite() { a } else { dl }, dl));
+        let template = &*marcher;
+        if used == 1 {
+            self.slots[0].run(template, base);
+        } else {
+            self.slots[..used]
+                .par_iter_mut()
+                .for_each(|slot| slot.run(template, base));
         }
-        let capped = FmmOptions {
-            max_distance: (dl * dl - a * a).max(0.0).sqrt(),
-            ..*base
-        };
-        let b = marcher.point_to_point(j, i, &capped, &mut self.ws_b)?;
-        if !b.is_finite() {
-            return Ok(self.abandon(i, j, dl, dl));
+        out.clear();
+        for k in 0..used {
+            let slot = &self.slots[k];
+            marcher.stats.add(slot.stats);
+            let (i, j, dl) = (slot.i, slot.j, slot.dl);
+            let criterion = match slot.outcome.clone() {
+                Err(e) => return Err(e),
+                Ok(Outcome::Abandoned(lower)) => self.abandon(i, j, lower, dl),
+                Ok(Outcome::Exact(a, b)) => {
+                    let d0 = (a * a + b * b).sqrt();
+                    self.set_exact(i, j, d0);
+                    self.stats.exact += 1;
+                    self.propagate(k, a, b);
+                    d0.min(dl)
+                }
+            };
+            out.push(criterion);
         }
-        let d0 = (a * a + b * b).sqrt();
-        self.set_exact(i, j, d0);
-        self.stats.exact += 1;
-        self.propagate(a, b);
-        Ok(d0.min(dl))
+        Ok(())
     }
 
     /// Records that D̃0 ≥ `lower` (≥ dl); with an unbounded front an unreached partner means
@@ -139,11 +224,13 @@ impl<'a> Pairwise<'a> {
         dl
     }
 
-    /// Bounds D̃0 at the vertices k reached by the front from i (distances in `ws_a`) whose
-    /// partner k' was reached by the front from i' (`ws_b`), given A = D(i, i'), B = D(i', i).
-    fn propagate(&mut self, big_a: f64, big_b: f64) {
-        let (da, db) = (self.ws_a.distances(), self.ws_b.distances());
-        for &k in self.ws_a.frozen() {
+    /// Bounds D̃0 at the vertices k reached by the front from i (distances in slot `slot`'s
+    /// `ws_a`) whose partner k' was reached by the front from i' (`ws_b`), given A = D(i, i'),
+    /// B = D(i', i).
+    fn propagate(&mut self, slot: usize, big_a: f64, big_b: f64) {
+        let slot = &self.slots[slot];
+        let (da, db) = (slot.ws_a.distances(), slot.ws_b.distances());
+        for &k in slot.ws_a.frozen() {
             let kp = self.partner[k as usize];
             let (x, y) = (da[k as usize], db[kp as usize]);
             if !y.is_finite() || kp == k {
@@ -179,10 +266,11 @@ impl<'a> Pairwise<'a> {
             if i >= j {
                 continue;
             }
-            marcher.run(&[crate::geodesic::Source::at(i)], base, &mut self.ws_a)?;
-            let a = self.ws_a.distances()[j as usize];
-            marcher.run(&[crate::geodesic::Source::at(j)], base, &mut self.ws_b)?;
-            let b = self.ws_b.distances()[i as usize];
+            let slot = &mut self.slots[0];
+            marcher.run(&[Source::at(i)], base, &mut slot.ws_a)?;
+            let a = slot.ws_a.distances()[j as usize];
+            marcher.run(&[Source::at(j)], base, &mut slot.ws_b)?;
+            let b = slot.ws_b.distances()[i as usize];
             self.set_exact(i, j, (a * a + b * b).sqrt());
             self.stats.exact += 1;
         }

@@ -9,13 +9,14 @@
 //! earlier patch, and a vertex equally close to both members of a pair (every self-symmetric
 //! vertex is) belongs to both.
 //!
-//! [`FpsMode::Fast`] confines the two fronts to the vertices they can still improve (§3.2): the
-//! first to {i : D(i, i*) < D̃_l(i) + h}, the second to {i' : D(i', i*') < √((D̃_l(i) + h)² −
-//! D(i, i*)²)}, where the margin h (two longest edges) keeps the fast-marching values exact
-//! near the edge of the confined region; pairwise distances are computed lazily, greedily in
-//! decreasing order of the criterion, with early abandon and the Euclidean lower bound (§3.3).
+//! [`FpsMode::Fast`] confines the two fronts to the vertices they can still improve (§3.2):
+//! each to {i : D(i, s) < D̃_l(i) + h(i)}, since D̃(i, s) ≥ D(i, s); the margin h(i) (twice the
+//! longest edge of the faces around i) keeps the fast-marching values exact near the edge of
+//! the confined region. The two fronts are independent and run in parallel. Pairwise distances
+//! are computed lazily, greedily in decreasing order of the criterion, with early abandon and
+//! the Euclidean lower bound (§3.3), two candidates at a time in parallel.
 //! [`FpsMode::Naive`] computes full maps and every D̃0 up front: the reference the fast mode
-//! must agree with.
+//! must agree with (same samples, labels and distances, bit for bit).
 
 use super::error::SegmentError;
 use super::fronts::{FrontStats, Marcher};
@@ -27,6 +28,11 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+
+/// Candidates whose pairwise distance is computed at once, in parallel (§3.3). Fixed rather
+/// than the thread count so that the front counts, and the bounds they leave, do not depend
+/// on the machine.
+const PAIRWISE_BATCH: usize = 2;
 
 /// How the sampling computes its distances.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
@@ -174,13 +180,68 @@ struct NewPair<'w> {
     kt: u32,
 }
 
+/// The confinement margin h(v) of §3.2 per vertex (#V, mesh units): twice the longest edge of
+/// the faces around v, the reach of the triangle updates that give v its value. (A global
+/// margin of twice the mesh's longest edge chose bitwise the same samples, labels and
+/// distances on the TOSCA meshes tried, with up to 1.6× more visited vertices; one longest
+/// edge per face was not enough.) Cost O(#F).
+fn local_margins(mesh: &TriMesh) -> Vec<f64> {
+    let mut h = vec![0.0f64; mesh.n_vertices()];
+    for &[a, b, c] in mesh.triangles() {
+        let longest = mesh
+            .distance(a, b)
+            .max(mesh.distance(b, c))
+            .max(mesh.distance(c, a));
+        for v in [a, b, c] {
+            h[v as usize] = h[v as usize].max(2.0 * longest);
+        }
+    }
+    h
+}
+
+/// The best score of a selection and the candidates that reach it.
+#[derive(Default)]
+struct Best {
+    score: Option<f64>,
+    ties: Vec<u32>,
+}
+
+impl Best {
+    /// Whether a candidate whose criterion is at most `upper` cannot reach the best score.
+    fn beats(&self, upper: f64) -> bool {
+        self.score.is_some_and(|b| upper < b)
+    }
+
+    /// Records candidate `i` with its exact criterion `score`.
+    fn offer(&mut self, i: u32, score: f64) {
+        match self.score {
+            Some(b) if score < b => {}
+            Some(b) if score == b => self.ties.push(i),
+            _ => {
+                self.score = Some(score);
+                self.ties.clear();
+                self.ties.push(i);
+            }
+        }
+    }
+
+    /// The tied candidates, sorted; `None` when nothing positive was found.
+    fn into_ties(mut self) -> Option<Vec<u32>> {
+        if self.score.map_or(true, |b| b <= 0.0) {
+            return None;
+        }
+        self.ties.sort_unstable();
+        Some(self.ties)
+    }
+}
+
 /// Sampling state: D̃_l, labels, the confinement bounds, pairwise distances and buffers.
 struct Fps<'a> {
     partner: &'a [u32],
     components: &'a [u32],
     mode: FpsMode,
     base: FmmOptions<'static>,
-    margin: f64,
+    margin: Vec<f64>,
     dl: Vec<f64>,
     bound: Vec<f64>,
     label: Vec<u32>,
@@ -194,13 +255,14 @@ struct Fps<'a> {
     ws1: Workspace,
     ws2: Workspace,
     heap: Vec<(u64, bool, Reverse<u32>)>,
+    pending: Vec<(u32, f64)>,
+    scores: Vec<f64>,
 }
 
 impl<'a> Fps<'a> {
     fn new(mesh: &'a TriMesh, geom: &'a FmmGeometry, partner: &'a [u32], o: &FpsOptions) -> Self {
         let n = mesh.n_vertices();
         let lengths = mesh.edges().iter().map(|&[a, b]| mesh.distance(a, b));
-        let longest = lengths.clone().fold(0.0, f64::max);
         let mean_edge = lengths.sum::<f64>() / mesh.n_edges().max(1) as f64;
         Fps {
             partner,
@@ -210,20 +272,22 @@ impl<'a> Fps<'a> {
                 rule: o.rule,
                 ..FmmOptions::default()
             },
-            margin: 2.0 * longest,
+            margin: local_margins(mesh),
             dl: vec![f64::INFINITY; n],
             bound: vec![f64::INFINITY; n],
             label: vec![NONE; n],
             shared: vec![false; n],
             centres: Vec::new(),
             pair_of: Vec::new(),
-            pairwise: Pairwise::new(partner, mesh.positions(), 2.0 * mean_edge),
+            pairwise: Pairwise::new(partner, mesh.positions(), 2.0 * mean_edge, PAIRWISE_BATCH),
             sampler: Marcher::new(mesh, geom),
             sampler2: Marcher::new(mesh, geom),
             pair_marcher: Marcher::new(mesh, geom),
             ws1: Workspace::new(n),
             ws2: Workspace::new(n),
             heap: Vec::new(),
+            pending: Vec::new(),
+            scores: Vec::new(),
         }
     }
 
@@ -267,45 +331,67 @@ impl<'a> Fps<'a> {
 
     /// The candidates maximising min{D̃0, D̃_l} (eq 5), sorted; `None` when every vertex is a
     /// sample already. One vertex per symmetric pair (the smaller index) is considered.
+    ///
+    /// Candidates are visited greedily in decreasing order of an upper bound of the criterion
+    /// until the bound falls below the best exact score (§3.3). Those whose D̃0 is not known
+    /// are resolved by fronts in batches of [`Pairwise::batch`] run in parallel; a batch may
+    /// resolve a candidate that the previous ones would have ruled out, which costs fronts but
+    /// never changes the result.
     fn select(&mut self) -> Result<Option<Vec<u32>>, SegmentError> {
         let mut heap = BinaryHeap::from(self.candidates());
-        let mut best: Option<f64> = None;
-        let mut ties: Vec<u32> = Vec::new();
-        while let Some(&(key, _, Reverse(i))) = heap.peek() {
-            let upper = f64::from_bits(key);
-            if best.is_some_and(|b| upper < b) {
-                break;
-            }
-            heap.pop();
-            let (current, exact) = self
-                .pairwise
-                .criterion_bound(i as usize, self.dl[i as usize]);
-            if current < upper {
-                // Tightened since the heap was built: reinsert with the current key.
-                if best.map_or(true, |b| current >= b) {
-                    heap.push((current.to_bits(), exact, Reverse(i)));
+        let mut best = Best::default();
+        let mut pending = std::mem::take(&mut self.pending);
+        pending.clear();
+        loop {
+            let top = heap
+                .peek()
+                .map(|&(key, _, Reverse(i))| (f64::from_bits(key), i));
+            match top.filter(|&(upper, _)| !best.beats(upper)) {
+                Some((upper, i)) if pending.len() < self.pairwise.batch() => {
+                    heap.pop();
+                    let dl = self.dl[i as usize];
+                    let (current, exact) = self.pairwise.criterion_bound(i as usize, dl);
+                    if current < upper {
+                        // Tightened since the heap was built: reinsert with the current key.
+                        if !best.beats(current) {
+                            heap.push((current.to_bits(), exact, Reverse(i)));
+                        }
+                    } else if exact {
+                        best.offer(i, current);
+                    } else if !(best.score == Some(f64::INFINITY) && self.same_component(i)) {
+                        // (A proper pair on one component has a finite D̃0: it cannot tie +inf.)
+                        pending.push((i, dl));
+                    }
                 }
-                continue;
-            }
-            let Some(score) = self.score(i, best)? else {
-                continue;
-            };
-            match best {
-                Some(b) if score < b => {}
-                Some(b) if score == b => ties.push(i),
+                _ if pending.is_empty() => break,
                 _ => {
-                    best = Some(score);
-                    ties.clear();
-                    ties.push(i);
+                    self.resolve(&pending, &mut best)?;
+                    pending.clear();
                 }
             }
         }
         self.heap = heap.into_vec();
-        if best.map_or(true, |b| b <= 0.0) {
-            return Ok(None);
+        self.pending = pending;
+        Ok(best.into_ties())
+    }
+
+    /// Computes the exact criteria of the `pending` candidates `(i, D̃_l(i))` and offers them.
+    fn resolve(&mut self, pending: &[(u32, f64)], best: &mut Best) -> Result<(), SegmentError> {
+        let base = self.base;
+        let mut scores = std::mem::take(&mut self.scores);
+        let r = self
+            .pairwise
+            .exact_criteria(pending, &mut self.pair_marcher, &base, &mut scores);
+        for (&(i, _), &score) in pending.iter().zip(&scores) {
+            best.offer(i, score);
         }
-        ties.sort_unstable();
-        Ok(Some(ties))
+        self.scores = scores;
+        Ok(r?)
+    }
+
+    fn same_component(&self, i: u32) -> bool {
+        let j = self.partner[i as usize];
+        self.components[i as usize] == self.components[j as usize]
     }
 
     /// Heap entries (upper bound of the criterion, exact?, vertex) of the candidate vertices.
@@ -321,26 +407,6 @@ impl<'a> Fps<'a> {
             v.push((upper.to_bits(), exact, Reverse(i as u32)));
         }
         v
-    }
-
-    /// The exact criterion of candidate `i`, or `None` when it provably cannot reach `best`
-    /// (only used when `best` is +inf: a proper pair on one component has a finite D̃0).
-    fn score(&mut self, i: u32, best: Option<f64>) -> Result<Option<f64>, SegmentError> {
-        let j = self.partner[i as usize];
-        let dl = self.dl[i as usize];
-        let (upper, exact) = self.pairwise.criterion_bound(i as usize, dl);
-        if exact {
-            return Ok(Some(upper));
-        }
-        let same_component = self.components[i as usize] == self.components[j as usize];
-        if best == Some(f64::INFINITY) && same_component {
-            return Ok(None);
-        }
-        let base = self.base;
-        let s = self
-            .pairwise
-            .exact_criterion(i, j, dl, &mut self.pair_marcher, &base)?;
-        Ok(Some(s))
     }
 
     /// Adds the sample pair (s, s') and updates D̃_l and the labels (eq 6).
@@ -413,7 +479,7 @@ impl<'a> Fps<'a> {
         let new = v0.min(v1);
         if new < self.dl[iu] {
             self.dl[iu] = new;
-            self.bound[iu] = new + self.margin;
+            self.bound[iu] = new + self.margin[iu];
             self.label[iu] = if v0 <= v1 { pair.ks } else { pair.kt };
             self.shared[iu] = !pair.self_symmetric && v0 == v1;
         }
