@@ -254,7 +254,10 @@ struct Fps<'a> {
     pair_marcher: Marcher<'a>,
     ws1: Workspace,
     ws2: Workspace,
-    heap: Vec<(u64, bool, Reverse<u32>)>,
+    /// Candidates keyed by an upper bound of their criterion (see [`Fps::build_heap`]).
+    heap: BinaryHeap<(u64, bool, Reverse<u32>)>,
+    heap_valid: bool,
+    held: Vec<u32>,
     pending: Vec<(u32, f64)>,
     scores: Vec<f64>,
 }
@@ -285,7 +288,9 @@ impl<'a> Fps<'a> {
             pair_marcher: Marcher::new(mesh, geom),
             ws1: Workspace::new(n),
             ws2: Workspace::new(n),
-            heap: Vec::new(),
+            heap: BinaryHeap::new(),
+            heap_valid: false,
+            held: Vec::new(),
             pending: Vec::new(),
             scores: Vec::new(),
         }
@@ -327,6 +332,7 @@ impl<'a> Fps<'a> {
         self.shared.fill(false);
         self.centres.clear();
         self.pair_of.clear();
+        self.heap_valid = false;
     }
 
     /// The candidates maximising min{D̃0, D̃_l} (eq 5), sorted; `None` when every vertex is a
@@ -338,41 +344,61 @@ impl<'a> Fps<'a> {
     /// resolve a candidate that the previous ones would have ruled out, which costs fronts but
     /// never changes the result.
     fn select(&mut self) -> Result<Option<Vec<u32>>, SegmentError> {
-        let mut heap = BinaryHeap::from(self.candidates());
+        if !self.heap_valid {
+            self.build_heap();
+        }
         let mut best = Best::default();
         let mut pending = std::mem::take(&mut self.pending);
+        let mut held = std::mem::take(&mut self.held);
         pending.clear();
+        held.clear();
         loop {
-            let top = heap
+            let top = self
+                .heap
                 .peek()
                 .map(|&(key, _, Reverse(i))| (f64::from_bits(key), i));
             match top.filter(|&(upper, _)| !best.beats(upper)) {
                 Some((upper, i)) if pending.len() < self.pairwise.batch() => {
-                    heap.pop();
+                    self.heap.pop();
                     let dl = self.dl[i as usize];
                     let (current, exact) = self.pairwise.criterion_bound(i as usize, dl);
-                    if current < upper {
-                        // Tightened since the heap was built: reinsert with the current key.
-                        if !best.beats(current) {
-                            heap.push((current.to_bits(), exact, Reverse(i)));
+                    if dl <= 0.0 {
+                        // A sample: D̃_l stays 0 until the samples are cleared.
+                    } else if current < upper {
+                        // Tightened since it was queued: requeue with the current key.
+                        self.heap.push((current.to_bits(), exact, Reverse(i)));
+                    } else {
+                        held.push(i);
+                        if exact {
+                            best.offer(i, current);
+                        } else if !(best.score == Some(f64::INFINITY) && self.same_component(i)) {
+                            // (A proper pair on one component has a finite D̃0: no tie with +inf.)
+                            pending.push((i, dl));
                         }
-                    } else if exact {
-                        best.offer(i, current);
-                    } else if !(best.score == Some(f64::INFINITY) && self.same_component(i)) {
-                        // (A proper pair on one component has a finite D̃0: it cannot tie +inf.)
-                        pending.push((i, dl));
                     }
                 }
                 _ if pending.is_empty() => break,
                 _ => {
-                    self.resolve(&pending, &mut best)?;
+                    let r = self.resolve(&pending, &mut best);
                     pending.clear();
+                    r?;
                 }
             }
         }
-        self.heap = heap.into_vec();
+        for &i in &held {
+            self.queue(i);
+        }
         self.pending = pending;
+        self.held = held;
         Ok(best.into_ties())
+    }
+
+    /// Queues candidate `i` with the current upper bound of its criterion.
+    fn queue(&mut self, i: u32) {
+        let (upper, exact) = self
+            .pairwise
+            .criterion_bound(i as usize, self.dl[i as usize]);
+        self.heap.push((upper.to_bits(), exact, Reverse(i)));
     }
 
     /// Computes the exact criteria of the `pending` candidates `(i, D̃_l(i))` and offers them.
@@ -394,9 +420,12 @@ impl<'a> Fps<'a> {
         self.components[i as usize] == self.components[j as usize]
     }
 
-    /// Heap entries (upper bound of the criterion, exact?, vertex) of the candidate vertices.
-    fn candidates(&mut self) -> Vec<(u64, bool, Reverse<u32>)> {
-        let mut v = std::mem::take(&mut self.heap);
+    /// Queues every candidate vertex (one per symmetric pair, the smaller index, not a sample)
+    /// with the upper bound of its criterion. The criterion only decreases while samples are
+    /// added, so the keys stay upper bounds and [`Fps::select`] refreshes them lazily: each
+    /// selection costs O(k log N) for the k candidates it visits instead of O(N).
+    fn build_heap(&mut self) {
+        let mut v = std::mem::take(&mut self.heap).into_vec();
         v.clear();
         for i in 0..self.dl.len() {
             let j = self.partner[i] as usize;
@@ -406,7 +435,8 @@ impl<'a> Fps<'a> {
             let (upper, exact) = self.pairwise.criterion_bound(i, self.dl[i]);
             v.push((upper.to_bits(), exact, Reverse(i as u32)));
         }
-        v
+        self.heap = BinaryHeap::from(v);
+        self.heap_valid = true;
     }
 
     /// Adds the sample pair (s, s') and updates D̃_l and the labels (eq 6).
