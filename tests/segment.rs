@@ -229,6 +229,29 @@ fn same_seed_same_result_and_rigid_motion_same_labels() {
     assert_eq!(x.grown.members, y.grown.members);
 }
 
+/// The parallel parts (paired fronts, pairwise batches, growing workers, geometry) give the
+/// same segmentation and the same front counts on one thread as on several.
+#[test]
+fn result_does_not_depend_on_the_thread_count() {
+    let c = shapes::posed_creature(1, 0.5);
+    let opts = SegmentOptions {
+        n_patches: 40,
+        seed: 5,
+        ..SegmentOptions::default()
+    };
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("thread pool");
+        pool.install(|| segment(&c.mesh, &c.symmetry, &opts, &quiet).expect("runs"))
+    };
+    let (one, three) = (run(1), run(3));
+    assert_eq!(one.sampling, three.sampling);
+    assert_eq!(one.patches, three.patches);
+    assert_eq!(one.grown, three.grown);
+}
+
 #[test]
 fn zero_overlap_keeps_patches_and_growing_adds_vertices() {
     let c = shapes::creature(1);

@@ -8,6 +8,10 @@
 //! P_m (resp. P_m') facing P_n (resp. P_n'), confined to it and capped at d̃_mn. Each quantity
 //! is computed once per mirror orbit and copied to its mirror, so with a symmetry map every
 //! grown patch Q_m = P_m ∪ ⋃_n O_mn (eq 10) is exactly the mirror of its paired patch.
+//!
+//! The threshold and overlap tasks are independent and run on the rayon pool; each worker
+//! takes tasks one at a time and keeps one set of #V buffers for all of them (both stages
+//! share the set), and collects its memberships locally, so no task allocates a #V array.
 
 use super::error::SegmentError;
 use super::fronts::{FrontStats, Marcher};

@@ -11,6 +11,10 @@
 //!
 //! Each vertex keeps an interval [lo, hi] that contains D̃0; it is exact when lo = hi. The
 //! intervals only shrink, so they stay valid as D̃_l decreases over the iterations.
+//!
+//! Candidates are resolved a small batch at a time, their fronts in parallel, and the results
+//! applied in order, so the intervals are the same as if a sequential run had resolved the
+//! same candidates.
 
 use super::fronts::{FrontStats, Marcher};
 use crate::geodesic::{FmmOptions, GeodesicError, Source, Workspace};
