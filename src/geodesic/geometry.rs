@@ -10,7 +10,6 @@
 use super::unfold::unfold_obtuse;
 use super::update::Frame;
 use crate::mesh::{TriMesh, NONE};
-use rayon::prelude::*;
 
 /// An update [`Frame`] stored in single precision (relative rounding 6e-8, far below the
 /// discretisation error) to halve the memory the front streams through.
@@ -97,35 +96,43 @@ impl FmmGeometry {
     /// Precomputes the fast-marching data of `mesh`: for each of the 3·#F corners its update
     /// frame (edge lengths in mesh units) and, for each obtuse corner, the virtual vertex found
     /// by unfolding at most [`super::unfold::MAX_UNFOLD_STEPS`] faces across the opposite edge.
-    /// Cost O(#F) time, in parallel over faces and vertices; memory 120 bytes per face plus
-    /// the side table.
+    /// Cost O(#F) time (sequential: measured faster than a parallel build, which is dominated
+    /// by memory traffic; the per-face frames are kept in single precision for the same
+    /// reason); memory 120 bytes per face plus the side table.
     pub fn new(mesh: &TriMesh) -> FmmGeometry {
-        let chunks: Vec<FaceChunk> = (0..mesh.n_faces())
-            .into_par_iter()
-            .step_by(FACE_CHUNK)
-            .map(|start| FaceChunk::new(mesh, start..(start + FACE_CHUNK).min(mesh.n_faces())))
-            .collect();
-        let (mut frames, mut virt) = (Vec::new(), Vec::new());
-        let (mut virtuals, mut strips) = (Vec::new(), Vec::new());
-        for c in chunks {
-            c.append_to(&mut frames, &mut virt, &mut virtuals, &mut strips);
+        let mut virtuals = Vec::new();
+        let mut strips = Vec::new();
+        let mut frames = Vec::with_capacity(mesh.n_faces());
+        let mut virt = Vec::with_capacity(mesh.n_faces());
+        for (f, &tri) in mesh.triangles().iter().enumerate() {
+            let fr = face_frames(mesh, tri);
+            virt.push(obtuse_corners(mesh, f, &fr, &mut virtuals, &mut strips));
+            frames.push(fr.map(|x| Frame32::new(&x)));
         }
         let n = mesh.n_vertices();
         let mut offsets = Vec::with_capacity(n + 1);
-        offsets.push(0u32);
+        let mut wedges = Vec::with_capacity(3 * mesh.n_faces());
+        offsets.push(0);
         for v in 0..n as u32 {
-            offsets.push(offsets[v as usize] + mesh.vertex_faces(v).len() as u32);
+            for &f in mesh.vertex_faces(v) {
+                let (t, fr, vi) = (
+                    mesh.triangles()[f as usize],
+                    &frames[f as usize],
+                    &virt[f as usize],
+                );
+                // Invariant: v is a vertex of each of its incident faces.
+                let i = t.iter().position(|&u| u == v).unwrap_or(0);
+                let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+                wedges.push(Wedge {
+                    j: t[j],
+                    k: t[k],
+                    virt: [vi[j], vi[k]],
+                    fj: fr[j],
+                    fk: fr[k],
+                });
+            }
+            offsets.push(wedges.len() as u32);
         }
-        let wedges = (0..n as u32)
-            .into_par_iter()
-            .flat_map_iter(|v| {
-                let (frames, virt) = (&frames, &virt);
-                mesh.vertex_faces(v).iter().map(move |&f| {
-                    let t = mesh.triangles()[f as usize];
-                    wedge(v, t, &frames[f as usize], &virt[f as usize])
-                })
-            })
-            .collect();
         FmmGeometry {
             n_faces: mesh.n_faces(),
             offsets,
@@ -153,72 +160,6 @@ impl FmmGeometry {
     pub(crate) fn wedges(&self, v: u32) -> &[Wedge] {
         let v = v as usize;
         &self.wedges[self.offsets[v] as usize..self.offsets[v + 1] as usize]
-    }
-}
-
-/// Faces per parallel task of [`FmmGeometry::new`].
-const FACE_CHUNK: usize = 4096;
-
-/// The frames and virtual corners of a range of faces, with virtual-corner indices and strip
-/// ranges local to the chunk.
-struct FaceChunk {
-    frames: Vec<[Frame; 3]>,
-    virt: Vec<[u32; 3]>,
-    virtuals: Vec<VirtualCorner>,
-    strips: Vec<u32>,
-}
-
-impl FaceChunk {
-    fn new(mesh: &TriMesh, faces: std::ops::Range<usize>) -> FaceChunk {
-        let mut c = FaceChunk {
-            frames: Vec::with_capacity(faces.len()),
-            virt: Vec::with_capacity(faces.len()),
-            virtuals: Vec::new(),
-            strips: Vec::new(),
-        };
-        for f in faces {
-            let fr = face_frames(mesh, mesh.triangles()[f]);
-            let v = obtuse_corners(mesh, f, &fr, &mut c.virtuals, &mut c.strips);
-            c.virt.push(v);
-            c.frames.push(fr);
-        }
-        c
-    }
-
-    /// Appends the chunk to the global arrays, shifting its indices.
-    fn append_to(
-        self,
-        frames: &mut Vec<[Frame; 3]>,
-        virt: &mut Vec<[u32; 3]>,
-        virtuals: &mut Vec<VirtualCorner>,
-        strips: &mut Vec<u32>,
-    ) {
-        let (dv, ds) = (virtuals.len() as u32, strips.len() as u32);
-        frames.extend(self.frames);
-        virt.extend(
-            self.virt
-                .iter()
-                .map(|vi| vi.map(|x| if x == NONE { NONE } else { x + dv })),
-        );
-        virtuals.extend(self.virtuals.into_iter().map(|mut vc| {
-            vc.strip = [vc.strip[0] + ds, vc.strip[1] + ds];
-            vc
-        }));
-        strips.extend(self.strips);
-    }
-}
-
-/// Face `t` (with its corner frames `fr` and virtual corners `vi`) seen from its vertex `v`.
-fn wedge(v: u32, t: [u32; 3], fr: &[Frame; 3], vi: &[u32; 3]) -> Wedge {
-    // Invariant: v is a vertex of each of its incident faces.
-    let i = t.iter().position(|&u| u == v).unwrap_or(0);
-    let (j, k) = ((i + 1) % 3, (i + 2) % 3);
-    Wedge {
-        j: t[j],
-        k: t[k],
-        virt: [vi[j], vi[k]],
-        fj: Frame32::new(&fr[j]),
-        fk: Frame32::new(&fr[k]),
     }
 }
 
