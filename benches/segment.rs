@@ -16,7 +16,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 /// Runs of the fast pipeline per mesh (the median is reported).
-const PIPELINE_RUNS: usize = 7;
+const PIPELINE_RUNS: usize = 9;
 /// Runs of the single-source fast marching per mesh (the median is reported).
 const FMM_RUNS: usize = 21;
 const STAGES: [&str; 5] = ["geometry", "sampling", "patches", "growing", "metrics"];
@@ -40,8 +40,9 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// Median ms of a full-mesh fast marching from vertex 0 (geometry and workspace built once).
-fn fmm_ms(mesh: &TriMesh) -> f64 {
+/// Median and minimum ms of a full-mesh fast marching from vertex 0 (geometry and workspace
+/// built once).
+fn fmm_ms(mesh: &TriMesh) -> (f64, f64) {
     let geom = FmmGeometry::new(mesh);
     let mut ws = Workspace::new(mesh.n_vertices());
     let (src, opts) = ([Source::at(0)], FmmOptions::default());
@@ -53,7 +54,12 @@ fn fmm_ms(mesh: &TriMesh) -> f64 {
     for _ in 0..3 {
         run();
     }
-    median((0..FMM_RUNS).map(|_| run()).collect())
+    let times: Vec<f64> = (0..FMM_RUNS).map(|_| run()).collect();
+    (median(times.clone()), minimum(&times))
+}
+
+fn minimum(v: &[f64]) -> f64 {
+    v.iter().cloned().fold(f64::INFINITY, f64::min)
 }
 
 fn stage_ms(seg: &Segmentation, stage: &str) -> f64 {
@@ -85,9 +91,9 @@ fn run(mesh: &TriMesh, partner: &[u32], mode: FpsMode) -> Segmentation {
 struct Row {
     name: String,
     n: usize,
-    fmm: f64,
+    fmm: (f64, f64),
     stages: Vec<f64>,
-    total: f64,
+    total: (f64, f64),
     seg: Segmentation,
     naive: Option<(f64, f64)>,
 }
@@ -102,7 +108,8 @@ fn measure(name: &str, naive: bool) -> Option<Row> {
         .iter()
         .map(|s| median(runs.iter().map(|r| stage_ms(r, s)).collect()))
         .collect();
-    let total = median(runs.iter().map(total_ms).collect());
+    let totals: Vec<f64> = runs.iter().map(total_ms).collect();
+    let total = (median(totals.clone()), minimum(&totals));
     let naive = naive.then(|| {
         let seg = run(&mesh, &partner, FpsMode::Naive);
         assert_eq!(seg.sampling.centres, runs[0].sampling.centres);
@@ -121,18 +128,21 @@ fn measure(name: &str, naive: bool) -> Option<Row> {
 }
 
 fn print_tables(rows: &[Row]) {
-    println!("| mesh | #V | total ms | geometry | sampling | patches | growing | metrics | 1 FMM ms | FMM-equivalents |");
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("| mesh | #V | total ms | geometry | sampling | patches | growing | metrics | 1 FMM ms | FMM-equivalents | min total ms | min 1 FMM ms | min FMM-equivalents |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
         let s: Vec<String> = r.stages.iter().map(|t| format!("{t:.1}")).collect();
         println!(
-            "| tosca/{} | {} | {:.1} | {} | {:.2} | {:.1} |",
+            "| tosca/{} | {} | {:.1} | {} | {:.2} | {:.1} | {:.1} | {:.2} | {:.1} |",
             r.name,
             r.n,
-            r.total,
+            r.total.0,
             s.join(" | "),
-            r.fmm,
-            r.total / r.fmm
+            r.fmm.0,
+            r.total.0 / r.fmm.0,
+            r.total.1,
+            r.fmm.1,
+            r.total.1 / r.fmm.1
         );
     }
     println!();
@@ -166,8 +176,8 @@ fn print_tables(rows: &[Row]) {
             r.stages[1],
             ns / r.stages[1],
             nt,
-            r.total,
-            nt / r.total
+            r.total.0,
+            nt / r.total.0
         );
     }
 }
