@@ -96,7 +96,9 @@ impl FmmGeometry {
     /// Precomputes the fast-marching data of `mesh`: for each of the 3·#F corners its update
     /// frame (edge lengths in mesh units) and, for each obtuse corner, the virtual vertex found
     /// by unfolding at most [`super::unfold::MAX_UNFOLD_STEPS`] faces across the opposite edge.
-    /// Cost O(#F) time; memory 120 bytes per face plus the side table.
+    /// Cost O(#F) time (sequential: measured faster than a parallel build, which is dominated
+    /// by memory traffic; the per-face frames are kept in single precision for the same
+    /// reason); memory 120 bytes per face plus the side table.
     pub fn new(mesh: &TriMesh) -> FmmGeometry {
         let mut virtuals = Vec::new();
         let mut strips = Vec::new();
@@ -105,7 +107,7 @@ impl FmmGeometry {
         for (f, &tri) in mesh.triangles().iter().enumerate() {
             let fr = face_frames(mesh, tri);
             virt.push(obtuse_corners(mesh, f, &fr, &mut virtuals, &mut strips));
-            frames.push(fr);
+            frames.push(fr.map(|x| Frame32::new(&x)));
         }
         let n = mesh.n_vertices();
         let mut offsets = Vec::with_capacity(n + 1);
@@ -125,8 +127,8 @@ impl FmmGeometry {
                     j: t[j],
                     k: t[k],
                     virt: [vi[j], vi[k]],
-                    fj: Frame32::new(&fr[j]),
-                    fk: Frame32::new(&fr[k]),
+                    fj: fr[j],
+                    fk: fr[k],
                 });
             }
             offsets.push(wedges.len() as u32);

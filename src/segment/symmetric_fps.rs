@@ -9,13 +9,14 @@
 //! earlier patch, and a vertex equally close to both members of a pair (every self-symmetric
 //! vertex is) belongs to both.
 //!
-//! [`FpsMode::Fast`] confines the two fronts to the vertices they can still improve (§3.2): the
-//! first to {i : D(i, i*) < D̃_l(i) + h}, the second to {i' : D(i', i*') < √((D̃_l(i) + h)² −
-//! D(i, i*)²)}, where the margin h (two longest edges) keeps the fast-marching values exact
-//! near the edge of the confined region; pairwise distances are computed lazily, greedily in
-//! decreasing order of the criterion, with early abandon and the Euclidean lower bound (§3.3).
+//! [`FpsMode::Fast`] confines the two fronts to the vertices they can still improve (§3.2):
+//! each to {i : D(i, s) < D̃_l(i) + h(i)}, since D̃(i, s) ≥ D(i, s); the margin h(i) (twice the
+//! longest edge of the faces around i) keeps the fast-marching values exact near the edge of
+//! the confined region. The two fronts are independent and run in parallel. Pairwise distances
+//! are computed lazily, greedily in decreasing order of the criterion, with early abandon and
+//! the Euclidean lower bound (§3.3), two candidates at a time in parallel.
 //! [`FpsMode::Naive`] computes full maps and every D̃0 up front: the reference the fast mode
-//! must agree with.
+//! must agree with (same samples, labels and distances, bit for bit).
 
 use super::error::SegmentError;
 use super::fronts::{FrontStats, Marcher};
@@ -27,6 +28,11 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+
+/// Candidates whose pairwise distance is computed at once, in parallel (§3.3). Fixed rather
+/// than the thread count so that the front counts, and the bounds they leave, do not depend
+/// on the machine.
+const PAIRWISE_BATCH: usize = 2;
 
 /// How the sampling computes its distances.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
@@ -174,33 +180,92 @@ struct NewPair<'w> {
     kt: u32,
 }
 
+/// The confinement margin h(v) of §3.2 per vertex (#V, mesh units): twice the longest edge of
+/// the faces around v, the reach of the triangle updates that give v its value. (A global
+/// margin of twice the mesh's longest edge chose bitwise the same samples, labels and
+/// distances on the TOSCA meshes tried, with up to 1.6× more visited vertices; one longest
+/// edge per face was not enough.) Cost O(#F).
+fn local_margins(mesh: &TriMesh) -> Vec<f64> {
+    let mut h = vec![0.0f64; mesh.n_vertices()];
+    for &[a, b, c] in mesh.triangles() {
+        let longest = mesh
+            .distance(a, b)
+            .max(mesh.distance(b, c))
+            .max(mesh.distance(c, a));
+        for v in [a, b, c] {
+            h[v as usize] = h[v as usize].max(2.0 * longest);
+        }
+    }
+    h
+}
+
+/// The best score of a selection and the candidates that reach it.
+#[derive(Default)]
+struct Best {
+    score: Option<f64>,
+    ties: Vec<u32>,
+}
+
+impl Best {
+    /// Whether a candidate whose criterion is at most `upper` cannot reach the best score.
+    fn beats(&self, upper: f64) -> bool {
+        self.score.is_some_and(|b| upper < b)
+    }
+
+    /// Records candidate `i` with its exact criterion `score`.
+    fn offer(&mut self, i: u32, score: f64) {
+        match self.score {
+            Some(b) if score < b => {}
+            Some(b) if score == b => self.ties.push(i),
+            _ => {
+                self.score = Some(score);
+                self.ties.clear();
+                self.ties.push(i);
+            }
+        }
+    }
+
+    /// The tied candidates, sorted; `None` when nothing positive was found.
+    fn into_ties(mut self) -> Option<Vec<u32>> {
+        if self.score.map_or(true, |b| b <= 0.0) {
+            return None;
+        }
+        self.ties.sort_unstable();
+        Some(self.ties)
+    }
+}
+
 /// Sampling state: D̃_l, labels, the confinement bounds, pairwise distances and buffers.
 struct Fps<'a> {
     partner: &'a [u32],
     components: &'a [u32],
     mode: FpsMode,
     base: FmmOptions<'static>,
-    margin: f64,
+    margin: Vec<f64>,
     dl: Vec<f64>,
     bound: Vec<f64>,
-    bound2: Vec<f64>,
     label: Vec<u32>,
     shared: Vec<bool>,
     centres: Vec<u32>,
     pair_of: Vec<u32>,
     pairwise: Pairwise<'a>,
     sampler: Marcher<'a>,
+    sampler2: Marcher<'a>,
     pair_marcher: Marcher<'a>,
     ws1: Workspace,
     ws2: Workspace,
-    heap: Vec<(u64, bool, Reverse<u32>)>,
+    /// Candidates keyed by an upper bound of their criterion (see [`Fps::build_heap`]).
+    heap: BinaryHeap<(u64, bool, Reverse<u32>)>,
+    heap_valid: bool,
+    held: Vec<u32>,
+    pending: Vec<(u32, f64)>,
+    scores: Vec<f64>,
 }
 
 impl<'a> Fps<'a> {
     fn new(mesh: &'a TriMesh, geom: &'a FmmGeometry, partner: &'a [u32], o: &FpsOptions) -> Self {
         let n = mesh.n_vertices();
         let lengths = mesh.edges().iter().map(|&[a, b]| mesh.distance(a, b));
-        let longest = lengths.clone().fold(0.0, f64::max);
         let mean_edge = lengths.sum::<f64>() / mesh.n_edges().max(1) as f64;
         Fps {
             partner,
@@ -210,20 +275,24 @@ impl<'a> Fps<'a> {
                 rule: o.rule,
                 ..FmmOptions::default()
             },
-            margin: 2.0 * longest,
+            margin: local_margins(mesh),
             dl: vec![f64::INFINITY; n],
             bound: vec![f64::INFINITY; n],
-            bound2: vec![0.0; n],
             label: vec![NONE; n],
             shared: vec![false; n],
             centres: Vec::new(),
             pair_of: Vec::new(),
-            pairwise: Pairwise::new(partner, mesh.positions(), 2.0 * mean_edge),
+            pairwise: Pairwise::new(partner, mesh.positions(), 2.0 * mean_edge, PAIRWISE_BATCH),
             sampler: Marcher::new(mesh, geom),
+            sampler2: Marcher::new(mesh, geom),
             pair_marcher: Marcher::new(mesh, geom),
             ws1: Workspace::new(n),
             ws2: Workspace::new(n),
-            heap: Vec::new(),
+            heap: BinaryHeap::new(),
+            heap_valid: false,
+            held: Vec::new(),
+            pending: Vec::new(),
+            scores: Vec::new(),
         }
     }
 
@@ -263,54 +332,100 @@ impl<'a> Fps<'a> {
         self.shared.fill(false);
         self.centres.clear();
         self.pair_of.clear();
+        self.heap_valid = false;
     }
 
     /// The candidates maximising min{D̃0, D̃_l} (eq 5), sorted; `None` when every vertex is a
     /// sample already. One vertex per symmetric pair (the smaller index) is considered.
+    ///
+    /// Candidates are visited greedily in decreasing order of an upper bound of the criterion
+    /// until the bound falls below the best exact score (§3.3). Those whose D̃0 is not known
+    /// are resolved by fronts in batches of [`Pairwise::batch`] run in parallel; a batch may
+    /// resolve a candidate that the previous ones would have ruled out, which costs fronts but
+    /// never changes the result.
     fn select(&mut self) -> Result<Option<Vec<u32>>, SegmentError> {
-        let mut heap = BinaryHeap::from(self.candidates());
-        let mut best: Option<f64> = None;
-        let mut ties: Vec<u32> = Vec::new();
-        while let Some(&(key, _, Reverse(i))) = heap.peek() {
-            let upper = f64::from_bits(key);
-            if best.is_some_and(|b| upper < b) {
-                break;
-            }
-            heap.pop();
-            let (current, exact) = self
-                .pairwise
-                .criterion_bound(i as usize, self.dl[i as usize]);
-            if current < upper {
-                // Tightened since the heap was built: reinsert with the current key.
-                if best.map_or(true, |b| current >= b) {
-                    heap.push((current.to_bits(), exact, Reverse(i)));
+        if !self.heap_valid {
+            self.build_heap();
+        }
+        let mut best = Best::default();
+        let mut pending = std::mem::take(&mut self.pending);
+        let mut held = std::mem::take(&mut self.held);
+        pending.clear();
+        held.clear();
+        loop {
+            let top = self
+                .heap
+                .peek()
+                .map(|&(key, _, Reverse(i))| (f64::from_bits(key), i));
+            match top.filter(|&(upper, _)| !best.beats(upper)) {
+                Some((upper, i)) if pending.len() < self.pairwise.batch() => {
+                    self.heap.pop();
+                    let dl = self.dl[i as usize];
+                    let (current, exact) = self.pairwise.criterion_bound(i as usize, dl);
+                    if dl <= 0.0 {
+                        // A sample: D̃_l stays 0 until the samples are cleared.
+                    } else if current < upper {
+                        // Tightened since it was queued: requeue with the current key.
+                        self.heap.push((current.to_bits(), exact, Reverse(i)));
+                    } else {
+                        held.push(i);
+                        if exact {
+                            best.offer(i, current);
+                        } else if !(best.score == Some(f64::INFINITY) && self.same_component(i)) {
+                            // (A proper pair on one component has a finite D̃0: no tie with +inf.)
+                            pending.push((i, dl));
+                        }
+                    }
                 }
-                continue;
-            }
-            let Some(score) = self.score(i, best)? else {
-                continue;
-            };
-            match best {
-                Some(b) if score < b => {}
-                Some(b) if score == b => ties.push(i),
+                _ if pending.is_empty() => break,
                 _ => {
-                    best = Some(score);
-                    ties.clear();
-                    ties.push(i);
+                    let r = self.resolve(&pending, &mut best);
+                    pending.clear();
+                    r?;
                 }
             }
         }
-        self.heap = heap.into_vec();
-        if best.map_or(true, |b| b <= 0.0) {
-            return Ok(None);
+        for &i in &held {
+            self.queue(i);
         }
-        ties.sort_unstable();
-        Ok(Some(ties))
+        self.pending = pending;
+        self.held = held;
+        Ok(best.into_ties())
     }
 
-    /// Heap entries (upper bound of the criterion, exact?, vertex) of the candidate vertices.
-    fn candidates(&mut self) -> Vec<(u64, bool, Reverse<u32>)> {
-        let mut v = std::mem::take(&mut self.heap);
+    /// Queues candidate `i` with the current upper bound of its criterion.
+    fn queue(&mut self, i: u32) {
+        let (upper, exact) = self
+            .pairwise
+            .criterion_bound(i as usize, self.dl[i as usize]);
+        self.heap.push((upper.to_bits(), exact, Reverse(i)));
+    }
+
+    /// Computes the exact criteria of the `pending` candidates `(i, D̃_l(i))` and offers them.
+    fn resolve(&mut self, pending: &[(u32, f64)], best: &mut Best) -> Result<(), SegmentError> {
+        let base = self.base;
+        let mut scores = std::mem::take(&mut self.scores);
+        let r = self
+            .pairwise
+            .exact_criteria(pending, &mut self.pair_marcher, &base, &mut scores);
+        for (&(i, _), &score) in pending.iter().zip(&scores) {
+            best.offer(i, score);
+        }
+        self.scores = scores;
+        Ok(r?)
+    }
+
+    fn same_component(&self, i: u32) -> bool {
+        let j = self.partner[i as usize];
+        self.components[i as usize] == self.components[j as usize]
+    }
+
+    /// Queues every candidate vertex (one per symmetric pair, the smaller index, not a sample)
+    /// with the upper bound of its criterion. The criterion only decreases while samples are
+    /// added, so the keys stay upper bounds and [`Fps::select`] refreshes them lazily: each
+    /// selection costs O(k log N) for the k candidates it visits instead of O(N).
+    fn build_heap(&mut self) {
+        let mut v = std::mem::take(&mut self.heap).into_vec();
         v.clear();
         for i in 0..self.dl.len() {
             let j = self.partner[i] as usize;
@@ -320,27 +435,8 @@ impl<'a> Fps<'a> {
             let (upper, exact) = self.pairwise.criterion_bound(i, self.dl[i]);
             v.push((upper.to_bits(), exact, Reverse(i as u32)));
         }
-        v
-    }
-
-    /// The exact criterion of candidate `i`, or `None` when it provably cannot reach `best`
-    /// (only used when `best` is +inf: a proper pair on one component has a finite D̃0).
-    fn score(&mut self, i: u32, best: Option<f64>) -> Result<Option<f64>, SegmentError> {
-        let j = self.partner[i as usize];
-        let dl = self.dl[i as usize];
-        let (upper, exact) = self.pairwise.criterion_bound(i as usize, dl);
-        if exact {
-            return Ok(Some(upper));
-        }
-        let same_component = self.components[i as usize] == self.components[j as usize];
-        if best == Some(f64::INFINITY) && same_component {
-            return Ok(None);
-        }
-        let base = self.base;
-        let s = self
-            .pairwise
-            .exact_criterion(i, j, dl, &mut self.pair_marcher, &base)?;
-        Ok(Some(s))
+        self.heap = BinaryHeap::from(v);
+        self.heap_valid = true;
     }
 
     /// Adds the sample pair (s, s') and updates D̃_l and the labels (eq 6).
@@ -386,45 +482,22 @@ impl<'a> Fps<'a> {
     }
 
     /// Runs the front from s into `ws1` and, for a proper pair, the front from s' into `ws2`,
-    /// confined in fast mode (§3.2).
+    /// both at once (`rayon::join`). In fast mode both are confined by the bound D̃_l + h
+    /// (§3.2): a vertex farther than that from s (or s') cannot lower D̃_l through it.
     fn run_fronts(&mut self, s: u32, t: u32) -> Result<(), SegmentError> {
-        let fast = self.mode == FpsMode::Fast;
         let opts = FmmOptions {
-            upper_bound: fast.then_some(&self.bound[..]),
+            upper_bound: (self.mode == FpsMode::Fast).then_some(&self.bound[..]),
             ..self.base
         };
-        self.sampler.run(&[Source::at(s)], &opts, &mut self.ws1)?;
-        if s == t {
-            return Ok(());
-        }
-        if fast {
-            self.set_second_bound(true);
-        }
-        let opts = FmmOptions {
-            upper_bound: fast.then_some(&self.bound2[..]),
-            ..self.base
-        };
-        self.sampler.run(&[Source::at(t)], &opts, &mut self.ws2)?;
-        if fast {
-            self.set_second_bound(false);
-        }
+        let (first, second) = (&mut self.sampler, &mut self.sampler2);
+        let (ws1, ws2) = (&mut self.ws1, &mut self.ws2);
+        let (r1, r2) = rayon::join(
+            || first.run(&[Source::at(s)], &opts, ws1),
+            || (s != t).then(|| second.run(&[Source::at(t)], &opts, ws2)),
+        );
+        r1?;
+        r2.transpose()?;
         Ok(())
-    }
-
-    /// Sets (or clears back to 0) the bound of the second front on the mirror of the first
-    /// front's vertices: b(i') must stay below √((D̃_l(i') + h)² − a(i)²).
-    fn set_second_bound(&mut self, set: bool) {
-        let a = self.ws1.distances();
-        for &v in self.ws1.frozen() {
-            let q = self.partner[v as usize] as usize;
-            self.bound2[q] = if set {
-                let cap = self.dl[q] + self.margin;
-                let av = a[v as usize];
-                (cap * cap - av * av).max(0.0).sqrt()
-            } else {
-                0.0
-            };
-        }
     }
 
     /// Lowers D̃_l(i) to the distance to the new pair if smaller (eq 6), relabelling i.
@@ -436,7 +509,7 @@ impl<'a> Fps<'a> {
         let new = v0.min(v1);
         if new < self.dl[iu] {
             self.dl[iu] = new;
-            self.bound[iu] = new + self.margin;
+            self.bound[iu] = new + self.margin[iu];
             self.label[iu] = if v0 <= v1 { pair.ks } else { pair.kt };
             self.shared[iu] = !pair.self_symmetric && v0 == v1;
         }
@@ -451,7 +524,10 @@ impl<'a> Fps<'a> {
             distance: self.dl,
             random_start,
             stats: FpsStats {
-                sampling: self.sampler.stats,
+                sampling: FrontStats {
+                    fronts: self.sampler.stats.fronts + self.sampler2.stats.fronts,
+                    visited: self.sampler.stats.visited + self.sampler2.stats.visited,
+                },
                 pairwise: self.pair_marcher.stats,
                 pairwise_counts: self.pairwise.stats,
             },
