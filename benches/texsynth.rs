@@ -60,7 +60,7 @@ fn run_once(dir: &Path) -> Run {
     for (stage, secs) in s.timings.stages() {
         timings.add(stage, *secs);
     }
-    let q = timings.time("metrics", || evaluate(&db, &target, &s, &opts.cg));
+    let q = timings.time("quality", || evaluate(&db, &target, &s));
     let total = start.elapsed().as_secs_f64();
     let mut used = s.subject.clone();
     used.sort_unstable();
@@ -108,7 +108,7 @@ fn main() {
         "ICT face, {} vertices, M = 200, σ = 0.5, median of {runs} runs (seconds)\n",
         mean.n_vertices()
     );
-    println!("| subjects | load | target | segmentation | errors + select | operators | blend | metrics | total | subjects chosen | CG iterations (R, G, B) | HF result / target |");
+    println!("| subjects | load | target | segmentation | errors + select | operators | blend | quality metrics | total | subjects chosen | CG iterations (R, G, B) | HF result / target |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     for n in SUBJECTS {
         let tmp = tempfile::tempdir().expect("temporary directory");
@@ -135,7 +135,7 @@ fn main() {
             stage(t, &["errors", "select"]),
             stage(t, &["operators"]),
             stage(t, &["blend"]),
-            stage(t, &["metrics"]),
+            stage(t, &["quality"]),
             r.total,
             r.distinct,
             r.iterations[0],

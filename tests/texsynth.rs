@@ -43,7 +43,7 @@ fn fixture() -> &'static Fixture {
 fn run(opts: &SynthOptions) -> (Synthesis, Quality) {
     let f = fixture();
     let s = synthesize(&f.db, &f.target, &f.partner, opts, &|_| {}).unwrap();
-    let q = evaluate(&f.db, &f.target, &s, &opts.cg);
+    let q = evaluate(&f.db, &f.target, &s);
     (s, q)
 }
 

@@ -106,6 +106,10 @@ struct SynthArgs {
     /// Ablation: asymmetric segmentation and independent choices.
     #[arg(long)]
     asymmetric: bool,
+    /// Ablation: choose subjects by the plain Euclidean colour error (the paper's) instead of
+    /// the error after removing each patch's mean colour difference.
+    #[arg(long)]
+    euclidean_error: bool,
     /// Choose subjects jointly over the patch graph (iterated conditional modes).
     #[arg(long)]
     compatibility: bool,
@@ -293,6 +297,7 @@ fn run(args: &SynthArgs) -> Result<()> {
         seeds: args.seeds.clone(),
         seed: args.seed,
         symmetric: !args.asymmetric,
+        centred_errors: !args.euclidean_error,
         compatibility: args.compatibility.then_some(CompatibilityOptions {
             weight: args.compatibility_weight,
             ..CompatibilityOptions::default()
@@ -307,7 +312,7 @@ fn run(args: &SynthArgs) -> Result<()> {
     for (stage, secs) in synthesis.timings.stages() {
         timings.add(stage, *secs);
     }
-    let quality = timings.time("metrics", || evaluate(&db, &target, &synthesis, &opts.cg));
+    let quality = timings.time("quality", || evaluate(&db, &target, &synthesis));
     eprintln!(
         "texsynth: {} patches from {} subjects; high-frequency energy target {:.3e}, result \
          {:.3e}, database {:.3e}; {} seam edges, disagreement {:.3e}; low-pass difference {:.4}",
@@ -484,7 +489,7 @@ fn outputs(
         "faces": mesh.n_faces(),
         "target": args.target.as_ref().map_or(format!("random PCA realisation, seed {}, {} components", args.seed, args.components), |p| p.display().to_string()),
         "parameters": {"patches": opts.n_patches, "overlap": opts.overlap, "seeds": opts.seeds,
-            "symmetric": opts.symmetric, "compatibility": opts.compatibility,
+            "symmetric": opts.symmetric, "centred_errors": opts.centred_errors, "compatibility": opts.compatibility,
             "screening_patch_radii": opts.screening, "lambda": s.lambda, "patch_radius": s.patch_radius},
         "symmetry_self_symmetric": symmetry.n_self_symmetric(),
         "segmentation": {"su_grown": s.segmentation.su_grown, "ss_grown": s.segmentation.ss_grown},

@@ -2,44 +2,84 @@
 //! detail as high-frequency energy, visible seams as low-pass gradient disagreement across the
 //! boundaries between gradient sources, and fidelity as the low-pass difference to the target.
 //!
-//! - High-frequency energy of f: ∫ |Δf|² / area = Σ_i (L f)_i² / a_i / Σ_i a_i with the cotangent
-//!   Laplacian L and the vertex areas a_i, averaged over the three channels.
+//! - High-frequency energy of f: ∫ |Δf|² / area = Σ_i (L f)_i² / a_i / Σ_i a_i over the interior
+//!   vertices i, with the cotangent Laplacian L and the vertex areas a_i, averaged over the three
+//!   channels. Boundary vertices are left out: there (L f)_i is the flux of ∇f through the
+//!   boundary, not a_i Δf, and it would count the slope of a smooth texture as detail (the ICT
+//!   face has 56 components and many boundary loops).
 //! - Low pass at length scale ℓ: u minimising Σ_t A_t |∇u|² + ℓ⁻² Σ_i a_i (u_i − f_i)², the
 //!   screened Poisson equation with zero guidance (an implicit heat step of time ℓ²), solved by
 //!   the shared solver of [`crate::poisson`].
-//! - Seam disagreement: over the mesh edges between two faces whose gradients come from
-//!   different subjects A and B, Σ (A_t |∇ū_A − ∇ū_B|²_t + A_u |∇ū_A − ∇ū_B|²_u) / 2 · ℓ² / area
-//!   with ū the low-passed subject textures: the large-scale colour change that one side has
-//!   and the other lacks, which Poisson blending can only spread out (a constant offset it
-//!   removes, a kink it cannot). Summed, not averaged, so fewer seams also count.
+//! - Seam disagreement: over the mesh edges (t, u) between two faces whose gradients come from
+//!   different subjects A and B (supplied by patches m and n), Σ (A_t + A_u)/2 · |Ḡ_A − Ḡ_B|² ·
+//!   r² / area, with Ḡ_s the area-weighted mean gradient of subject s over the faces whose
+//!   gradients m or n supply (a box low pass at the patch scale r) and r the patch radius: the
+//!   large-scale colour change that one side has and the other lacks, which Poisson blending
+//!   can only spread out (a constant offset it removes, a kink it cannot). Summed, not
+//!   averaged, so fewer seams also count. It needs one gradient per channel of every subject
+//!   used and no solve, O(#F) per subject: it replaced a screened-Poisson low pass of every
+//!   subject used, which cost more than the synthesis itself on the ICT face.
 
 use super::texture::Texture;
 use crate::mesh::NONE;
-use crate::poisson::{screened_poisson, CgOptions, ScreenedPoisson};
+use crate::poisson::{screened_poisson, CgOptions, FaceGradients, ScreenedPoisson};
 use crate::TriMesh;
 use rayon::prelude::*;
 use serde::Serialize;
 use sprs::CsMat;
 
-/// ∫ |Δf|² / area averaged over the channels of `tex` (#V), with `laplacian` the cotangent
-/// Laplacian (#V × #V) and `mass` the vertex areas (#V). Vertices of zero area are skipped.
-/// Units colour² / length⁴. Cost O(nnz(L)).
-pub fn high_frequency_energy(laplacian: &CsMat<f64>, mass: &[f64], tex: &Texture) -> f64 {
-    let area: f64 = mass.iter().sum();
-    if area <= 0.0 {
-        return 0.0;
+/// Stopping rule of the metrics' low passes: relative residual 1e-4 (the metrics compare
+/// variants to a few per cent; tighter solves cost twice the iterations).
+pub const LOW_PASS_CG: CgOptions = CgOptions {
+    tolerance: 1e-4,
+    max_iterations: 3000,
+};
+
+/// Whether each vertex of `mesh` lies on the boundary (on an edge with one face), #V.
+/// Cost O(#E).
+pub fn boundary_vertices(mesh: &TriMesh) -> Vec<bool> {
+    let mut on = vec![false; mesh.n_vertices()];
+    for (e, ends) in mesh.edges().iter().enumerate() {
+        // Edge indices fit in u32: the mesh stores them as u32.
+        if mesh.edge_faces(e as u32).len() == 1 {
+            on[ends[0] as usize] = true;
+            on[ends[1] as usize] = true;
+        }
     }
-    let mut total = 0.0;
-    for f in &tex.channels {
-        for (i, row) in laplacian.outer_iterator().enumerate() {
-            if mass[i] <= 0.0 {
-                continue;
+    on
+}
+
+/// ∫ |Δf|² / area averaged over the channels of `tex` (#V), with `laplacian` the cotangent
+/// Laplacian (#V × #V), `mass` the vertex areas (#V) and `boundary` (#V) the vertices to leave
+/// out (see the module doc); vertices of zero area are skipped too. Units colour² / length⁴.
+/// Cost O(nnz(L)), no allocation.
+pub fn high_frequency_energy(
+    laplacian: &CsMat<f64>,
+    mass: &[f64],
+    boundary: &[bool],
+    tex: &Texture,
+) -> f64 {
+    let (mut total, mut area) = (0.0, 0.0);
+    let (indptr, indices, data) = (laplacian.indptr(), laplacian.indices(), laplacian.data());
+    let ptr = indptr.raw_storage();
+    for i in 0..mass.len() {
+        if mass[i] <= 0.0 || boundary[i] {
+            continue;
+        }
+        area += mass[i];
+        for f in &tex.channels {
+            let mut lf = 0.0;
+            for k in ptr[i]..ptr[i + 1] {
+                lf += data[k] * f[indices[k]];
             }
-            let lf: f64 = row.iter().map(|(j, w)| w * f[j]).sum();
             total += lf * lf / mass[i];
         }
     }
-    total / (3.0 * area)
+    if area > 0.0 {
+        total / (3.0 * area)
+    } else {
+        0.0
+    }
 }
 
 /// The low pass of `f` (#V) at length scale ℓ (see the module doc); `system` must be
@@ -93,51 +133,73 @@ pub fn low_pass_difference(
 pub struct SeamReport {
     /// Mesh edges between faces whose gradients come from different subjects.
     pub seam_edges: usize,
-    /// The seam disagreement of the module doc (colour², dimensionless per unit area).
+    /// The seam disagreement of the module doc (colour² units).
     pub disagreement: f64,
 }
 
 /// The seams of `face_subject` (#F subject indices into `textures`, `u32::MAX` for none) and
-/// their disagreement at low-pass scale `scale` (`system` = `op.system(scale⁻²)`), see the
-/// module doc. Cost: a low pass of every channel of every subject used, in parallel, then
-/// O(#F).
+/// their disagreement, see the module doc; `face_patch` (#F, indices below `n_patches` or
+/// `u32::MAX`) is the patch supplying each face's gradient, `gradients` the face gradient
+/// operator of `mesh` and `radius` the patch radius r (length units).
+/// Cost: a gradient of every channel of every subject used, in parallel, then O(#F).
 pub fn seam_disagreement(
     mesh: &TriMesh,
-    op: &ScreenedPoisson,
-    system: &CsMat<f64>,
-    scale: f64,
+    gradients: &FaceGradients,
+    radius: f64,
     textures: &[Texture],
+    face_patch: &[u32],
     face_subject: &[u32],
-    cg: &CgOptions,
+    n_patches: usize,
 ) -> SeamReport {
     let mut used: Vec<u32> = face_subject
         .iter()
         .copied()
-        .filter(|s| *s != u32::MAX)
+        .filter(|s| (*s as usize) < textures.len())
         .collect();
     used.sort_unstable();
     used.dedup();
-    // Low-passed gradients of each used subject and channel: slot of subject s is its rank.
-    let jobs: Vec<(usize, usize)> = used
-        .iter()
-        .flat_map(|&s| (0..3).map(move |c| (s as usize, c)))
+    let slot = |s: u32| used.binary_search(&s).ok();
+    let patch = |t: usize| Some(face_patch[t] as usize).filter(|&m| m < n_patches);
+    let areas = mesh.face_areas();
+    // Area of each patch's gradient-source region.
+    let mut region_area = vec![0.0; n_patches];
+    for (t, a) in areas.iter().enumerate() {
+        if let Some(m) = patch(t) {
+            region_area[m] += a;
+        }
+    }
+    // sums[k][m]: Σ A_t ∇(channel c of subject used[s]) over the region of patch m, k = 3s + c.
+    let jobs: Vec<(usize, usize)> = (0..used.len())
+        .flat_map(|s| (0..3).map(move |c| (s, c)))
         .collect();
-    let grads: Vec<Vec<[f64; 3]>> = jobs
+    let sums: Vec<Vec<[f64; 3]>> = jobs
         .par_iter()
         .map(|&(s, c)| {
-            let u = low_pass(op, system, scale, &textures[s].channels[c], cg);
-            op.gradients().gradient(&u)
+            let g = gradients.gradient(&textures[used[s] as usize].channels[c]);
+            let mut sum = vec![[0.0; 3]; n_patches];
+            for (t, gt) in g.iter().enumerate() {
+                if let Some(m) = patch(t) {
+                    for k in 0..3 {
+                        sum[m][k] += areas[t] * gt[k];
+                    }
+                }
+            }
+            sum
         })
         .collect();
-    let slot = |s: u32| used.binary_search(&s).ok();
-    let areas = mesh.face_areas();
-    let diff = |a: usize, b: usize, t: usize| -> f64 {
+    let diff = |a: usize, b: usize, m: usize, n: usize| -> f64 {
+        let w = region_area[m] + region_area[n];
+        if w <= 0.0 {
+            return 0.0;
+        }
         (0..3)
             .map(|c| {
-                let (ga, gb) = (grads[3 * a + c][t], grads[3 * b + c][t]);
-                (0..3).map(|k| (ga[k] - gb[k]).powi(2)).sum::<f64>()
+                let (sa, sb) = (&sums[3 * a + c], &sums[3 * b + c]);
+                (0..3)
+                    .map(|k| ((sa[m][k] + sa[n][k] - sb[m][k] - sb[n][k]) / w).powi(2))
+                    .sum::<f64>()
             })
-            .sum::<f64>()
+            .sum()
     };
     let mut seam_edges = 0;
     let mut total = 0.0;
@@ -150,18 +212,21 @@ pub fn seam_disagreement(
             let (Some(a), Some(b)) = (slot(face_subject[t]), slot(face_subject[u])) else {
                 continue;
             };
+            let (Some(m), Some(n)) = (patch(t), patch(u)) else {
+                continue;
+            };
             if a == b {
                 continue;
             }
             seam_edges += 1;
-            total += 0.5 * (areas[t] * diff(a, b, t) + areas[u] * diff(a, b, u));
+            total += 0.5 * (areas[t] + areas[u]) * diff(a, b, m, n);
         }
     }
     let area: f64 = areas.iter().sum();
     SeamReport {
         seam_edges,
         disagreement: if area > 0.0 {
-            total * scale * scale / area
+            total * radius * radius / area
         } else {
             0.0
         },

@@ -5,7 +5,10 @@
 use super::blend::{face_sources, poisson_blend};
 use super::database::Database;
 use super::error::SynthError;
-use super::metrics::{high_frequency_energy, low_pass_difference, seam_disagreement, SeamReport};
+use super::metrics::{
+    boundary_vertices, high_frequency_energy, low_pass_difference, seam_disagreement, SeamReport,
+    LOW_PASS_CG,
+};
 use super::select::{
     patch_errors, select_compatible, select_greedy, CompatibilityOptions, CompatibilityReport,
     OverlapRegions, PatchErrors,
@@ -30,12 +33,17 @@ pub struct SynthOptions {
     /// Symmetric segmentation and choice by pairs (the paper); `false` is the asymmetric
     /// ablation (identity symmetry, independent choices).
     pub symmetric: bool,
+    /// Compare patches after removing each patch's mean colour difference to the target
+    /// (default, see [`super::select`]); `false` is the paper's plain Euclidean error.
+    pub centred_errors: bool,
     /// Joint choice over the patch graph (beyond the paper); `None` for the greedy choice.
     pub compatibility: Option<CompatibilityOptions>,
     /// Screening length of the blending in patch radii: λ = 1 / (s · r)² with
     /// r = √(area / (π M)); colour follows the target at scales above s · r. Default 4.
     pub screening: f64,
-    /// Conjugate-gradient stopping rule of the blending and of the metrics' low passes.
+    /// Conjugate-gradient stopping rule of the blending. Default: relative residual 1e-4,
+    /// which on the ICT face (12 subjects) moves colours by at most 1.2/255 (RMS 0.15/255)
+    /// from the fully converged (1e-9) solution in a third of the iterations of 1e-6.
     pub cg: CgOptions,
 }
 
@@ -47,10 +55,11 @@ impl Default for SynthOptions {
             seeds: Vec::new(),
             seed: 0,
             symmetric: true,
+            centred_errors: true,
             compatibility: None,
             screening: 4.0,
             cg: CgOptions {
-                tolerance: 1e-6,
+                tolerance: 1e-4,
                 max_iterations: 3000,
             },
         }
@@ -82,6 +91,8 @@ pub struct Synthesis {
     pub patch_radius: f64,
     /// Screening weight λ used (1 / length²).
     pub lambda: f64,
+    /// The screened Poisson operators of the mean shape (reused by [`evaluate`]).
+    pub operators: ScreenedPoisson,
     /// Wall time per stage: segmentation stages, `errors`, `select`, `operators`, `blend`.
     pub timings: Timings,
 }
@@ -136,7 +147,9 @@ pub fn synthesize(
     let mut timings = segmentation.timings.clone();
     let grown = &segmentation.grown.members;
     let pair_of = &segmentation.patches.pair_of;
-    let errors = timings.time("errors", || patch_errors(mesh, grown, &db.textures, target));
+    let errors = timings.time("errors", || {
+        patch_errors(mesh, grown, &db.textures, target, opts.centred_errors)
+    });
     let start = std::time::Instant::now();
     let greedy = select_greedy(&errors, pair_of);
     let (subject, compatibility) = match &opts.compatibility {
@@ -188,6 +201,7 @@ pub fn synthesize(
         reports: blend.reports,
         patch_radius,
         lambda,
+        operators: op,
         timings,
     })
 }
@@ -201,34 +215,36 @@ pub struct Quality {
     pub hf_result: f64,
     /// Mean high-frequency energy of the database subjects.
     pub hf_database: f64,
-    /// Seams between gradient sources, at low-pass scale r (the patch radius).
+    /// Seams between gradient sources and their disagreement at the patch scale r.
     pub seams: SeamReport,
     /// RMS of the low pass at scale 2r of result − target (colour units, 0..=1 scale).
     pub low_pass_difference: f64,
 }
 
-/// Measures `synthesis` of `target` from `db` (see [`super::metrics`]). Cost: N Laplacian
-/// products, a low pass per channel of every subject used and of the difference.
-pub fn evaluate(db: &Database, target: &Texture, synthesis: &Synthesis, cg: &CgOptions) -> Quality {
+/// Measures `synthesis` of `target` from `db` (see [`super::metrics`]), reusing the
+/// synthesis' operators; the low passes stop at [`LOW_PASS_CG`]. Cost: N + 2 Laplacian
+/// products, a low pass per channel of every subject used and of the difference, in parallel.
+pub fn evaluate(db: &Database, target: &Texture, synthesis: &Synthesis) -> Quality {
     let mesh = &db.mesh;
-    let op = ScreenedPoisson::new(mesh);
+    let op = &synthesis.operators;
+    let cg = &LOW_PASS_CG;
     let mass = mesh.vertex_areas();
-    let hf = |t: &Texture| high_frequency_energy(op.laplacian(), mass, t);
+    let boundary = boundary_vertices(mesh);
+    let hf = |t: &Texture| high_frequency_energy(op.laplacian(), mass, &boundary, t);
     let hf_database = db.textures.iter().map(&hf).sum::<f64>() / db.textures.len().max(1) as f64;
     let r = synthesis.patch_radius;
-    let seam_system = op.system(1.0 / (r * r));
     let seams = seam_disagreement(
         mesh,
-        &op,
-        &seam_system,
+        op.gradients(),
         r,
         &db.textures,
+        &synthesis.face_patch,
         &synthesis.face_subject,
-        cg,
+        synthesis.subject.len(),
     );
     let fid_system = op.system(1.0 / (4.0 * r * r));
     let low = low_pass_difference(
-        &op,
+        op,
         &fid_system,
         2.0 * r,
         mass,

@@ -4,9 +4,11 @@
 //!
 //! A subject's colour at vertex i with position p is the sum of: a base skin tone; a smooth,
 //! mirror-symmetric large-scale variation (four smooth fields shared by all subjects —
-//! random-phase 3D sinusoids of wavelength about the mesh's size, averaged over i and its
-//! mirror partner i' — mixed with per-subject Gaussian weights: the population's modes of
-//! variation); multi-scale detail (three octaves of
+//! random-phase 3D sinusoids of wavelength about the mesh's size, averaged over p and its
+//! mirror image R p — mixed with per-subject Gaussian weights: the population's modes of
+//! variation); the mirror R is the plane fitted to the pairs of the symmetry map (the midpoints
+//! of the pairs and their directions), so that vertices the map leaves unmatched get the same
+//! smooth value as their neighbours instead of a jump; multi-scale detail (three octaves of
 //! random-phase 3D sinusoids, wavelengths 16, 8 and 4 mean edge lengths, evaluated at p); small
 //! dark spots; and a few larger asymmetric reddish blemishes. The detail carries most of the
 //! high-frequency energy, the base tone and the smooth variation most of the variance between
@@ -153,9 +155,10 @@ pub fn procedural_textures(
             Waves::new(&mut global, 3, size * w)
         })
         .collect();
+    let mirror = fit_mirror(mesh.positions(), partner);
     let mode_values: Vec<Vec<f64>> = modes
         .par_iter()
-        .map(|m| symmetric_field(mesh, partner, m))
+        .map(|m| symmetric_field(mesh, mirror.as_ref(), m))
         .collect();
     (0..opts.n_subjects)
         .into_par_iter()
@@ -181,13 +184,73 @@ pub fn procedural_textures(
 /// Number of shared smooth modes of variation.
 const N_MODES: usize = 4;
 
-/// `waves` averaged over each vertex and its mirror partner (#V): a mirror-symmetric field.
-fn symmetric_field(mesh: &TriMesh, partner: &[u32], waves: &Waves) -> Vec<f64> {
-    let p = mesh.positions();
-    (0..p.len())
-        .map(|v| {
-            let mirror = p[partner.get(v).map_or(v, |&j| j as usize)];
-            0.5 * (waves.eval(p[v]) + waves.eval(mirror))
+/// A mirror plane: unit normal n and offset d, the plane n · x = d.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mirror {
+    /// Unit normal.
+    pub normal: [f64; 3],
+    /// Offset along the normal.
+    pub offset: f64,
+}
+
+impl Mirror {
+    /// The mirror image of `p`.
+    pub fn reflect(&self, p: [f64; 3]) -> [f64; 3] {
+        let n = self.normal;
+        let s = 2.0 * (n[0] * p[0] + n[1] * p[1] + n[2] * p[2] - self.offset);
+        [p[0] - s * n[0], p[1] - s * n[1], p[2] - s * n[2]]
+    }
+}
+
+/// The mirror plane of a symmetry map: the normal is the mean direction of p_i − p_i′ over the
+/// pairs i < i′ = `partner[i]` (oriented alike, weighted by length), the offset the mean of
+/// n · (p_i + p_i′)/2. `positions` and `partner` are #V. Returns `None` when the map has no
+/// pair (or the pairs cancel out). Cost O(#V).
+pub fn fit_mirror(positions: &[[f64; 3]], partner: &[u32]) -> Option<Mirror> {
+    let pair = |i: usize| -> Option<([f64; 3], [f64; 3])> {
+        let j = *partner.get(i)? as usize;
+        (j > i && j < positions.len()).then(|| (positions[i], positions[j]))
+    };
+    let mut reference: Option<[f64; 3]> = None;
+    let mut sum = [0.0; 3];
+    for i in 0..positions.len() {
+        let Some((a, b)) = pair(i) else { continue };
+        let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+        let r = *reference.get_or_insert(d);
+        let sign = if d[0] * r[0] + d[1] * r[1] + d[2] * r[2] < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
+        for k in 0..3 {
+            sum[k] += sign * d[k];
+        }
+    }
+    let len = (sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]).sqrt();
+    if !(len > 0.0 && len.is_finite()) {
+        return None;
+    }
+    let normal = sum.map(|x| x / len);
+    let (mut offset, mut count) = (0.0, 0usize);
+    for i in 0..positions.len() {
+        let Some((a, b)) = pair(i) else { continue };
+        offset += (0..3).map(|k| normal[k] * 0.5 * (a[k] + b[k])).sum::<f64>();
+        count += 1;
+    }
+    Some(Mirror {
+        normal,
+        offset: offset / count.max(1) as f64,
+    })
+}
+
+/// `waves` averaged over each vertex position p and its mirror image (#V): a mirror-symmetric
+/// field, smooth wherever `waves` is; `waves` alone without a mirror.
+fn symmetric_field(mesh: &TriMesh, mirror: Option<&Mirror>, waves: &Waves) -> Vec<f64> {
+    mesh.positions()
+        .iter()
+        .map(|&p| match mirror {
+            Some(m) => 0.5 * (waves.eval(p) + waves.eval(m.reflect(p))),
+            None => waves.eval(p),
         })
         .collect()
 }

@@ -5,7 +5,18 @@
 //! modes on error + overlap disagreement with the neighbours.
 //!
 //! Errors are area-weighted: E_ms = Σ_{i ∈ Q_m} a_i |c_s(i) − t(i)|² over the grown patch Q_m,
-//! with a_i the barycentric vertex area. The overlap disagreement of neighbours m, n labelled
+//! with a_i the barycentric vertex area (the paper's Euclidean error), or, by default, the
+//! centred error E_ms = Σ_{i ∈ Q_m} a_i |d_i − d̄_m|² with d = c_s − t and d̄_m its area-weighted
+//! mean over Q_m: the error left once each patch's mean colour difference is removed.
+//!
+//! Why centred by default: §6.2 blends the chosen patches in the gradient domain, screened
+//! towards the target, so a patch's mean colour never reaches the result — the blend replaces
+//! it by the target's low frequencies. What a patch contributes is its variation about its
+//! mean, and that is what the centred error compares. The plain Euclidean error is dominated
+//! by the subject's overall tone (and lighting, in the paper's database): on the ICT face with
+//! 12 procedural subjects it picks the 2 subjects nearest in tone for all 200 patches, a
+//! near-copy rather than a hybrid; the centred error picks by local structure and yields many
+//! subjects (see `docs/benchmarks.md`). The overlap disagreement of neighbours m, n labelled
 //! s, s′ is the variance of the colour difference c_s − c_s′ over their shared region R_mn
 //! (the vertices of Q_m ∩ Q_n and the vertices of either patch adjacent to the other, so that
 //! touching patches without overlap still interact): D_mn(s, s′) = Σ_{i∈R_mn} a_i |d_i − d̄|²,
@@ -37,28 +48,23 @@ impl PatchErrors {
 }
 
 /// The errors E_ms of `textures` (N, #V each) against `target` (#V) on the grown patches
-/// `grown` (M sets of vertices of `mesh`). Cost O(N · (#V + Σ|Q_m|)), parallel over subjects.
+/// `grown` (M sets of vertices of `mesh`): centred (each patch's mean colour difference
+/// removed) when `centred`, else plain Euclidean (see the module doc). Units colour² × area.
+/// Cost O(N · Σ|Q_m|), parallel over subjects.
 pub fn patch_errors(
     mesh: &TriMesh,
     grown: &IndexSets,
     textures: &[Texture],
     target: &Texture,
+    centred: bool,
 ) -> PatchErrors {
     let a = mesh.vertex_areas();
     let per_subject: Vec<Vec<f64>> = textures
         .par_iter()
         .map(|tex| {
-            let d: Vec<f64> = (0..a.len())
-                .map(|v| {
-                    let e: f64 = (0..3)
-                        .map(|c| (tex.channels[c][v] - target.channels[c][v]).powi(2))
-                        .sum();
-                    a[v] * e
-                })
-                .collect();
             grown
                 .iter()
-                .map(|q| q.iter().map(|&v| d[v as usize]).sum())
+                .map(|q| patch_error(a, q, tex, target, centred))
                 .collect()
         })
         .collect();
@@ -78,6 +84,28 @@ pub fn patch_errors(
         errors,
         areas,
     }
+}
+
+/// E_ms of `tex` against `target` on the vertices `q` with areas `a` (see the module doc).
+/// Cost O(|q|).
+fn patch_error(a: &[f64], q: &[u32], tex: &Texture, target: &Texture, centred: bool) -> f64 {
+    let mut w = 0.0;
+    let mut sum = [0.0; 3];
+    let mut sum2 = 0.0;
+    for &v in q {
+        let v = v as usize;
+        let av = a[v];
+        w += av;
+        for (c, sc) in sum.iter_mut().enumerate() {
+            let d = tex.channels[c][v] - target.channels[c][v];
+            *sc += av * d;
+            sum2 += av * d * d;
+        }
+    }
+    if !centred || w <= 0.0 {
+        return sum2;
+    }
+    (sum2 - (sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]) / w).max(0.0)
 }
 
 /// The error of subject `s` for the pair of patch `m`: E_ms + E_m′s (E_ms alone when
