@@ -1,5 +1,7 @@
 //! Quality gates of texture synthesis (paper §6.2) on the built-in creature with a procedural
-//! database of 16 subjects and a one-component PCA target.
+//! database of 16 subjects and a one-component PCA target, and on the ICT face (shared data).
+
+mod common;
 
 use meshpatch::segment::SegmentError;
 use meshpatch::shapes::creature;
@@ -47,13 +49,13 @@ fn run(opts: &SynthOptions) -> (Synthesis, Quality) {
     (s, q)
 }
 
-/// Subject of each vertex's core patch.
+/// Subject of each vertex's core patch (`u32::MAX` for a vertex in no patch).
 fn vertex_subjects(s: &Synthesis) -> Vec<u32> {
     s.segmentation
         .sampling
         .labels
         .iter()
-        .map(|&l| s.subject[l as usize])
+        .map(|&l| s.subject.get(l as usize).copied().unwrap_or(u32::MAX))
         .collect()
 }
 
@@ -203,4 +205,94 @@ fn bad_inputs_give_clear_errors() {
             expected: 8194
         }
     ));
+}
+
+/// The ICT face (26,719 vertices, 56 components): 6 procedural subjects on the neutral mesh and
+/// identity000..004, mirror map from the x = 0 plane, and a smooth target — the one-component
+/// PCA realisation low-passed at the patch radius (with 6 subjects a raw realisation still
+/// carries a large share of their detail, unlike a morphable model built from many faces).
+#[test]
+fn ict_face_hybrid_is_symmetric_detailed_and_faithful() {
+    use meshpatch::poisson::{CgOptions, ScreenedPoisson};
+    use meshpatch::symmetry::{derive_from_plane, Axis, DeriveOptions, Plane};
+    use meshpatch::synthesis::database::mean_shape;
+    use meshpatch::synthesis::metrics::low_pass;
+    let Some(dir) = common::shared("ict_face") else {
+        return;
+    };
+    let names = [
+        "generic_neutral_mesh.obj",
+        "identity000.obj",
+        "identity001.obj",
+        "identity002.obj",
+        "identity003.obj",
+        "identity004.obj",
+    ];
+    let meshes: Vec<_> = names
+        .iter()
+        .map(|n| meshpatch::mesh::io::read_mesh(&dir.join(n)).unwrap().mesh)
+        .collect();
+    let mesh = mean_shape(meshes.iter()).unwrap();
+    assert_eq!(mesh.n_vertices(), 26_719);
+    let partner = derive_from_plane(
+        &mesh,
+        &Plane::axis(Axis::X, &mesh),
+        &DeriveOptions::default(),
+    )
+    .map
+    .as_slice()
+    .to_vec();
+    let n = names.len();
+    let opts = ProceduralOptions {
+        n_subjects: n,
+        seed: 0,
+        ..ProceduralOptions::default()
+    };
+    let textures = procedural_textures(&mesh, &partner, &opts);
+    let raw = PcaModel::fit(&textures).unwrap().sample(1, 0).0;
+    let area: f64 = mesh.face_areas().iter().sum();
+    let r = (area / (std::f64::consts::PI * 200.0)).sqrt();
+    let op = ScreenedPoisson::new(&mesh);
+    let system = op.system(1.0 / (r * r));
+    let cg = CgOptions::default();
+    let target = Texture {
+        channels: [0, 1, 2].map(|c| low_pass(&op, &system, r, &raw.channels[c], &cg)),
+    };
+    let db = Database {
+        names: names.iter().map(|s| s.to_string()).collect(),
+        mesh,
+        textures,
+    };
+    let s = synthesize(&db, &target, &partner, &SynthOptions::default(), &|_| {}).unwrap();
+    let q = evaluate(&db, &target, &s);
+    assert_eq!(s.subject.len(), 200);
+    let pair_of = &s.segmentation.patches.pair_of;
+    assert!(
+        pair_of
+            .iter()
+            .enumerate()
+            .filter(|(m, &p)| p as usize != *m)
+            .count()
+            > 100
+    );
+    for (m, &p) in pair_of.iter().enumerate() {
+        assert_eq!(s.subject[m], s.subject[p as usize], "pair {m}–{p}");
+    }
+    let per_vertex = vertex_subjects(&s);
+    let broken = (0..partner.len())
+        .filter(|&v| per_vertex[v] != per_vertex[partner[v] as usize])
+        .count();
+    assert_eq!(broken, 0, "vertices whose mirror has another subject");
+    let mut used = s.subject.clone();
+    used.sort_unstable();
+    used.dedup();
+    assert!(used.len() >= 4, "only subjects {used:?} chosen");
+    assert!(q.hf_result >= 3.0 * q.hf_target, "{q:?}");
+    assert!(
+        q.hf_result <= 2.0 * q.hf_database && q.hf_result >= 0.5 * q.hf_database,
+        "{q:?}"
+    );
+    assert!(q.low_pass_difference < 0.03, "{q:?}");
+    assert!(s.reports.iter().all(|r| r.converged), "{:?}", s.reports);
+    eprintln!("ICT: subjects {used:?}, {q:?}, solver {:?}", s.reports);
 }

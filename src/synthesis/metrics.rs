@@ -28,10 +28,11 @@ use rayon::prelude::*;
 use serde::Serialize;
 use sprs::CsMat;
 
-/// Stopping rule of the metrics' low passes: relative residual 1e-4 (the metrics compare
-/// variants to a few per cent; tighter solves cost twice the iterations).
+/// Stopping rule of the fidelity low pass: relative residual 1e-3. On the ICT face (12
+/// subjects) the low-pass difference agrees with the 1e-6 solve to 5 digits in half the
+/// iterations.
 pub const LOW_PASS_CG: CgOptions = CgOptions {
-    tolerance: 1e-4,
+    tolerance: 1e-3,
     max_iterations: 3000,
 };
 

@@ -10,7 +10,11 @@
 //! of the pairs and their directions), so that vertices the map leaves unmatched get the same
 //! smooth value as their neighbours instead of a jump; multi-scale detail (three octaves of
 //! random-phase 3D sinusoids, wavelengths 16, 8 and 4 mean edge lengths, evaluated at p); small
-//! dark spots; and a few larger asymmetric reddish blemishes. The detail carries most of the
+//! dark spots; and a few larger asymmetric reddish blemishes. Each subject also has its own
+//! local character at the scale of a few patches — a mid-scale tone field and a modulation of
+//! its detail's amplitude (both random-phase sinusoids of wavelength a fifth of the mesh's
+//! size) — so that, as with real people, which subject fits best changes from place to place
+//! (§6.2's per-patch choice then builds a varied hybrid). The detail carries most of the
 //! high-frequency energy, the base tone and the smooth variation most of the variance between
 //! subjects, as in real faces.
 
@@ -181,6 +185,11 @@ pub fn procedural_textures(
         .collect()
 }
 
+/// Standard deviation of a subject's mid-scale tone field (colour units).
+const LOCAL_TONE: f64 = 0.03;
+/// Standard deviation of the relative modulation of a subject's detail amplitude.
+const LOCAL_DETAIL: f64 = 0.5;
+
 /// Number of shared smooth modes of variation.
 const N_MODES: usize = 4;
 
@@ -281,6 +290,11 @@ fn subject(
     let octaves = [16.0, 8.0, 4.0].map(|m| Waves::new(rng, 24, m * h));
     let octave_weight = [0.65, 0.55, 0.5];
     let chroma = Waves::new(rng, 12, 8.0 * h);
+    // Local character: a mid-scale tone field and a modulation of the detail's amplitude,
+    // wavelength a fifth of the mesh's size (a few patches on a face with M = 200).
+    let size = area.sqrt();
+    let local_tone = Waves::new(rng, 6, 0.2 * size);
+    let local_detail = Waves::new(rng, 6, 0.2 * size);
     let n_spots = ((area / (12.0 * h).powi(2)) as usize).clamp(8, 400);
     let p = mesh.positions();
     let mut blobs = Vec::with_capacity(n_spots + 4);
@@ -310,12 +324,15 @@ fn subject(
                 smooth[c] += a * tints[k % tints.len()][c] * m[v];
             }
         }
+        let amplitude = (1.0 + LOCAL_DETAIL * local_detail.eval(x)).max(0.0);
         let lum: f64 = octaves
             .iter()
             .zip(octave_weight)
             .map(|(o, w)| w * o.eval(x))
             .sum::<f64>()
-            * detail;
+            * detail
+            * amplitude
+            + LOCAL_TONE * local_tone.eval(x);
         let tint = 0.3 * detail * chroma.eval(x);
         let mut c = [
             base[0] + smooth[0] + lum + tint,
