@@ -216,7 +216,7 @@ fn ict_face_hybrid_is_symmetric_detailed_and_faithful() {
     use meshpatch::poisson::{CgOptions, ScreenedPoisson};
     use meshpatch::symmetry::{derive_from_plane, Axis, DeriveOptions, Plane};
     use meshpatch::synthesis::database::mean_shape;
-    use meshpatch::synthesis::metrics::low_pass;
+    use meshpatch::synthesis::metrics::low_pass_texture;
     let Some(dir) = common::shared("ict_face") else {
         return;
     };
@@ -253,11 +253,7 @@ fn ict_face_hybrid_is_symmetric_detailed_and_faithful() {
     let area: f64 = mesh.face_areas().iter().sum();
     let r = (area / (std::f64::consts::PI * 200.0)).sqrt();
     let op = ScreenedPoisson::new(&mesh);
-    let system = op.system(1.0 / (r * r));
-    let cg = CgOptions::default();
-    let target = Texture {
-        channels: [0, 1, 2].map(|c| low_pass(&op, &system, r, &raw.channels[c], &cg)),
-    };
+    let target = low_pass_texture(&op, r, &raw, &CgOptions::default());
     let db = Database {
         names: names.iter().map(|s| s.to_string()).collect(),
         mesh,

@@ -14,12 +14,14 @@ use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use meshpatch::mesh::io::{encode_ply, parse_mesh};
 use meshpatch::mesh::{Attributes, NONE};
+use meshpatch::poisson::{CgOptions, ScreenedPoisson};
 use meshpatch::render::{render_shaded, Camera, ShadeOptions};
 use meshpatch::segment::Progress;
 use meshpatch::symmetry::{
     derive_auto, derive_from_plane, read_symmetry_for, Axis, DeriveOptions, Plane, SymmetryMap,
 };
 use meshpatch::synthesis::database::{check_connectivity, database_files, mean_shape};
+use meshpatch::synthesis::metrics::low_pass_texture;
 use meshpatch::synthesis::{
     evaluate, load_database, procedural_textures, synthesize, CompatibilityOptions, Database,
     PcaModel, ProceduralOptions, SynthOptions, Synthesis, Texture,
@@ -88,6 +90,11 @@ struct SynthArgs {
     /// Principal components of the random target (few: a smooth, morphable-model-like face).
     #[arg(long, default_value_t = 1)]
     components: usize,
+    /// Low-pass the random target at this many patch radii (0: none). A PCA realisation of a
+    /// small database still carries much of its subjects' detail; 1 makes it smooth, like a
+    /// morphable-model face built from many people.
+    #[arg(long, default_value_t = 0.0)]
+    smooth_target: f64,
     /// Symmetry map file (0-based partner per line); default DBDIR/symmetry.txt.
     #[arg(long, conflicts_with = "mirror")]
     sym: Option<PathBuf>,
@@ -360,7 +367,28 @@ fn target(args: &SynthArgs, db: &Database) -> Result<Texture> {
         return Ok(Texture::from_colors(&colors));
     }
     let model = PcaModel::fit(&db.textures)?;
-    Ok(model.sample(args.components, args.seed).0)
+    let raw = model.sample(args.components, args.seed).0;
+    if !(args.smooth_target.is_finite() && args.smooth_target >= 0.0) {
+        bail!(
+            "--smooth-target must be a non-negative number of patch radii, got {}",
+            args.smooth_target
+        );
+    }
+    if args.smooth_target == 0.0 {
+        return Ok(raw);
+    }
+    let area: f64 = db.mesh.face_areas().iter().sum();
+    let radius = (area / (std::f64::consts::PI * args.patches.max(1) as f64)).sqrt();
+    let op = ScreenedPoisson::new(&db.mesh);
+    Ok(low_pass_texture(
+        &op,
+        args.smooth_target * radius,
+        &raw,
+        &CgOptions {
+            tolerance: 1e-4,
+            ..CgOptions::default()
+        },
+    ))
 }
 
 fn progress_bar(samples: usize) -> ProgressBar {
@@ -487,7 +515,7 @@ fn outputs(
         "subjects": db.names,
         "vertices": mesh.n_vertices(),
         "faces": mesh.n_faces(),
-        "target": args.target.as_ref().map_or(format!("random PCA realisation, seed {}, {} components", args.seed, args.components), |p| p.display().to_string()),
+        "target": args.target.as_ref().map_or(format!("random PCA realisation, seed {}, {} components, low-passed at {} patch radii", args.seed, args.components, args.smooth_target), |p| p.display().to_string()),
         "parameters": {"patches": opts.n_patches, "overlap": opts.overlap, "seeds": opts.seeds,
             "symmetric": opts.symmetric, "centred_errors": opts.centred_errors, "compatibility": opts.compatibility,
             "screening_patch_radii": opts.screening, "lambda": s.lambda, "patch_radius": s.patch_radius},

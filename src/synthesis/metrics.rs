@@ -97,6 +97,27 @@ pub fn low_pass(
     screened_poisson(op, system, &zero, f, 1.0 / (scale * scale), cg).0
 }
 
+/// The low pass of every channel of `tex` (#V) at length scale `scale` (see the module doc),
+/// e.g. to take the detail out of a target texture. Builds its own system `op.system(scale⁻²)`.
+/// Cost: three conjugate-gradient solves, in parallel.
+pub fn low_pass_texture(
+    op: &ScreenedPoisson,
+    scale: f64,
+    tex: &Texture,
+    cg: &CgOptions,
+) -> Texture {
+    let system = op.system(1.0 / (scale * scale));
+    let mut channels: [Vec<f64>; 3] = Default::default();
+    let solved: Vec<Vec<f64>> = (0..3)
+        .into_par_iter()
+        .map(|c| low_pass(op, &system, scale, &tex.channels[c], cg))
+        .collect();
+    for (c, f) in solved.into_iter().enumerate() {
+        channels[c] = f;
+    }
+    Texture { channels }
+}
+
 /// Root-mean-square (area-weighted, over the three channels) of the low pass at scale `scale`
 /// of `a − b` (textures of #V); `system` is `op.system(scale⁻²)`, `mass` the vertex areas.
 /// Colour units. Cost: three solves, in parallel.
