@@ -32,6 +32,7 @@ fn fixture() -> &'static Fixture {
             names: (0..16).map(|s| format!("s{s}")).collect(),
             mesh: shape.mesh,
             textures,
+            uvs: None,
         };
         let target = PcaModel::fit(&db.textures).unwrap().sample(1, 0).0;
         Fixture {
@@ -258,6 +259,7 @@ fn ict_face_hybrid_is_symmetric_detailed_and_faithful() {
         names: names.iter().map(|s| s.to_string()).collect(),
         mesh,
         textures,
+        uvs: None,
     };
     let s = synthesize(&db, &target, &partner, &SynthOptions::default(), &|_| {}).unwrap();
     let q = evaluate(&db, &target, &s);

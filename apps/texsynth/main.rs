@@ -20,7 +20,10 @@ use meshpatch::segment::Progress;
 use meshpatch::symmetry::{
     derive_auto, derive_from_plane, read_symmetry_for, Axis, DeriveOptions, Plane, SymmetryMap,
 };
-use meshpatch::synthesis::database::{check_connectivity, database_files, mean_shape};
+use meshpatch::synthesis::atlas::atlas_tiles;
+use meshpatch::synthesis::database::{
+    check_connectivity, corner_uvs, database_files_with_uvs, mean_shape,
+};
 use meshpatch::synthesis::metrics::low_pass_texture;
 use meshpatch::synthesis::{
     evaluate, load_database, procedural_textures, synthesize, CompatibilityOptions, Database,
@@ -28,6 +31,7 @@ use meshpatch::synthesis::{
 };
 use meshpatch::timings::Timings;
 use meshpatch::TriMesh;
+use rayon::prelude::*;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -126,6 +130,11 @@ struct SynthArgs {
     /// Screening length of the blending in patch radii.
     #[arg(long, default_value_t = 4.0)]
     screening: f64,
+    /// Width and height in pixels of the atlas images, written when the database has UVs:
+    /// `synthesized_atlas.png`, or `synthesized_atlas.<UDIM>.png` per tile (e.g. 1001, 1002)
+    /// when the UVs leave [0, 1]². 0: no atlas.
+    #[arg(long, default_value_t = 1024)]
+    atlas_size: u32,
     /// Output directory.
     #[arg(short, long, default_value = "texsynth_out")]
     output: PathBuf,
@@ -158,6 +167,7 @@ struct Built {
 
 /// Procedural subjects on the given meshes (or the creature), cycling through the meshes.
 fn build_database(paths: &[PathBuf], n: usize, seed: u64, mirror: &str) -> Result<Built> {
+    let mut uvs = None;
     let (meshes, symmetry) = if paths.is_empty() {
         let shape = meshpatch::shapes::creature(common::DEFAULT_RESOLUTION);
         let map = SymmetryMap::from_vec(shape.symmetry)?;
@@ -166,7 +176,11 @@ fn build_database(paths: &[PathBuf], n: usize, seed: u64, mirror: &str) -> Resul
         let mut meshes = Vec::new();
         for p in paths {
             let bytes = std::fs::read(p).with_context(|| format!("cannot read {}", p.display()))?;
-            meshes.push(parse_mesh(&bytes, p)?.mesh);
+            let loaded = parse_mesh(&bytes, p)?;
+            if uvs.is_none() {
+                uvs = corner_uvs(&loaded.mesh, &loaded.attributes);
+            }
+            meshes.push(loaded.mesh);
         }
         for (p, m) in paths.iter().zip(&meshes).skip(1) {
             let name = p.display().to_string();
@@ -191,6 +205,7 @@ fn build_database(paths: &[PathBuf], n: usize, seed: u64, mirror: &str) -> Resul
             mesh: mean,
             names,
             textures,
+            uvs,
         },
         symmetry,
         meshes,
@@ -223,7 +238,7 @@ fn make_database(args: &MakeArgs) -> Result<()> {
     let geometry: Vec<&TriMesh> = (0..args.n)
         .map(|s| &built.meshes[s % built.meshes.len()])
         .collect();
-    let files = database_files(&geometry, &built.db.textures)?;
+    let files = database_files_with_uvs(&geometry, &built.db.textures, built.db.uvs.as_deref())?;
     timings.time("write", || -> Result<()> {
         std::fs::create_dir_all(&args.output)
             .with_context(|| format!("cannot create {}", args.output.display()))?;
@@ -442,9 +457,10 @@ fn labels_text(values: impl Iterator<Item = u32>) -> String {
     s
 }
 
-fn ply(mesh: &TriMesh, colors: Vec<[f32; 3]>) -> Result<Vec<u8>> {
+fn ply(mesh: &TriMesh, colors: Vec<[f32; 3]>, uvs: Option<&[[f64; 2]]>) -> Result<Vec<u8>> {
     let attrs = Attributes {
         vertex_colors: Some(colors),
+        corner_uvs: uvs.map(<[_]>::to_vec),
         ..Attributes::default()
     };
     Ok(encode_ply(mesh, &attrs)?)
@@ -454,6 +470,20 @@ fn png(image: &image::RgbImage) -> Result<Vec<u8>> {
     let mut bytes = std::io::Cursor::new(Vec::new());
     image.write_to(&mut bytes, image::ImageFormat::Png)?;
     Ok(bytes.into_inner())
+}
+
+/// PNG with fast compression (atlas tiles: several megapixels each).
+fn png_fast(image: &image::RgbImage) -> Result<Vec<u8>> {
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    use image::ImageEncoder;
+    let mut bytes = Vec::new();
+    PngEncoder::new_with_quality(&mut bytes, CompressionType::Fast, FilterType::Sub).write_image(
+        image.as_raw(),
+        image.width(),
+        image.height(),
+        image::ExtendedColorType::Rgb8,
+    )?;
+    Ok(bytes)
 }
 
 /// Every output file in memory, as (name, bytes).
@@ -527,7 +557,8 @@ fn outputs(
         "quality": quality,
         "timings": s.timings.stages().iter().map(|(k, v)| json!({k.clone(): v})).collect::<Vec<_>>(),
     });
-    Ok(vec![
+    let uvs = db.uvs.as_deref();
+    let mut files = vec![
         ("symmetry.txt".into(), symmetry_text(symmetry).into_bytes()),
         (
             "patch_labels.txt".into(),
@@ -537,10 +568,33 @@ fn outputs(
             "subject_labels.txt".into(),
             labels_text(labels.iter().map(|&l| subject_of(l))).into_bytes(),
         ),
-        ("synthesized.ply".into(), ply(mesh, s.texture.to_colors())?),
-        ("target.ply".into(), ply(mesh, target.to_colors())?),
-        ("identity.ply".into(), ply(mesh, identity)?),
+        (
+            "synthesized.ply".into(),
+            ply(mesh, s.texture.to_colors(), uvs)?,
+        ),
+        ("target.ply".into(), ply(mesh, target.to_colors(), uvs)?),
+        ("identity.ply".into(), ply(mesh, identity, uvs)?),
         ("preview.png".into(), png(&preview)?),
         ("report.json".into(), serde_json::to_vec_pretty(&report)?),
-    ])
+    ];
+    if let Some(uvs) = uvs.filter(|_| args.atlas_size > 0) {
+        let size = args.atlas_size;
+        let tiles = atlas_tiles(mesh, uvs, &s.texture, size, 4, [0, 0, 0]).unwrap_or_default();
+        let single = tiles.len() == 1 && tiles[0].0 == 1001;
+        let encoded: Vec<Result<(String, Vec<u8>)>> = tiles
+            .par_iter()
+            .map(|(tile, img)| {
+                let name = if single {
+                    "synthesized_atlas.png".to_string()
+                } else {
+                    format!("synthesized_atlas.{tile}.png")
+                };
+                Ok((name, png_fast(img)?))
+            })
+            .collect();
+        for e in encoded {
+            files.push(e?);
+        }
+    }
+    Ok(files)
 }

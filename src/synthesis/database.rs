@@ -24,6 +24,9 @@ pub struct Database {
     pub names: Vec<String>,
     /// Texture of each subject on `mesh`'s vertices.
     pub textures: Vec<Texture>,
+    /// Per-corner UVs (3 · #F) of the first subject that has UVs (corner or vertex UVs), for
+    /// writing results back to an atlas image; `None` when no subject has UVs.
+    pub uvs: Option<Vec<[f64; 2]>>,
 }
 
 /// One manifest entry: a mesh file and an optional texture image.
@@ -69,10 +72,14 @@ pub fn load_database(path: &Path) -> Result<Database, SynthError> {
         textures.push(subject_texture(name, s, image.as_deref())?);
     }
     let mesh = mean_shape(subjects.iter().map(|s| &s.1.mesh))?;
+    let uvs = subjects
+        .iter()
+        .find_map(|s| corner_uvs(&s.1.mesh, &s.1.attributes));
     Ok(Database {
         mesh,
         names: subjects.into_iter().map(|s| s.0).collect(),
         textures,
+        uvs,
     })
 }
 
@@ -208,6 +215,16 @@ pub fn subject_texture(
     Ok(Texture::from_colors(&colors))
 }
 
+/// Per-corner UVs (3 · #F) of a loaded mesh: its corner UVs, else its vertex UVs per corner;
+/// `None` without UVs. Cost O(#F).
+pub fn corner_uvs(mesh: &TriMesh, attrs: &Attributes) -> Option<Vec<[f64; 2]>> {
+    if let Some(c) = &attrs.corner_uvs {
+        return Some(c.clone());
+    }
+    let v = attrs.vertex_uvs.as_ref()?;
+    Some(super::atlas::corner_uvs_from_vertices(mesh, v))
+}
+
 /// Per-vertex UVs (#V): the file's vertex UVs, or the mean of each vertex's corner UVs.
 fn vertex_uvs(mesh: &TriMesh, attrs: &Attributes) -> Option<Vec<[f64; 2]>> {
     if let Some(uv) = &attrs.vertex_uvs {
@@ -289,6 +306,28 @@ pub fn database_files(
     meshes: &[&TriMesh],
     textures: &[Texture],
 ) -> Result<Vec<(String, Vec<u8>)>, SynthError> {
+    database_files_with_uvs(meshes, textures, None)
+}
+
+/// [`database_files`] with per-corner UVs `uvs` (3 · #F of the shared connectivity) written
+/// into every subject's PLY (face `texcoord`), so that results can go back to an atlas.
+/// Errors as [`database_files`], and [`SynthError::BadParameter`] for a UV count that is not
+/// 3 · #F.
+pub fn database_files_with_uvs(
+    meshes: &[&TriMesh],
+    textures: &[Texture],
+    uvs: Option<&[[f64; 2]]>,
+) -> Result<Vec<(String, Vec<u8>)>, SynthError> {
+    if let (Some(uvs), Some(m)) = (uvs, meshes.first()) {
+        if uvs.len() != 3 * m.n_faces() {
+            return Err(SynthError::BadParameter(format!(
+                "{} corner UVs for {} faces (expected {})",
+                uvs.len(),
+                m.n_faces(),
+                3 * m.n_faces()
+            )));
+        }
+    }
     if meshes.len() != textures.len() {
         return Err(SynthError::BadParameter(format!(
             "{} meshes for {} textures",
@@ -302,6 +341,7 @@ pub fn database_files(
         let name = format!("subject_{s:03}.ply");
         let attrs = Attributes {
             vertex_colors: Some(tex.to_colors()),
+            corner_uvs: uvs.map(<[_]>::to_vec),
             ..Attributes::default()
         };
         let bytes = encode_ply(mesh, &attrs).map_err(|source| SynthError::Mesh {

@@ -22,15 +22,15 @@
 
 use super::texture::Texture;
 use crate::mesh::NONE;
-use crate::poisson::{screened_poisson, CgOptions, FaceGradients, ScreenedPoisson};
+use crate::poisson::{conjugate_gradient, CgOptions, FaceGradients, ScreenedPoisson};
 use crate::TriMesh;
 use rayon::prelude::*;
 use serde::Serialize;
 use sprs::CsMat;
 
 /// Stopping rule of the fidelity low pass: relative residual 1e-3. On the ICT face (12
-/// subjects) the low-pass difference agrees with the 1e-6 solve to 5 digits in half the
-/// iterations.
+/// subjects) the low pass is then within 0.4% of the converged one (relative L2), and the
+/// low-pass difference agrees with the 1e-6 solve to 4 digits in half the iterations.
 pub const LOW_PASS_CG: CgOptions = CgOptions {
     tolerance: 1e-3,
     max_iterations: 3000,
@@ -84,8 +84,9 @@ pub fn high_frequency_energy(
 }
 
 /// The low pass of `f` (#V) at length scale ℓ (see the module doc); `system` must be
-/// `op.system(ℓ⁻²)`. Cost: one conjugate-gradient solve (well conditioned for ℓ of a few
-/// edge lengths or more).
+/// `op.system(ℓ⁻²)`. Started from zero, not from `f`: the residual of `f` itself is L f, large
+/// against the right-hand side ℓ⁻² M f when `f` has detail, and a zero start needs a fifth
+/// fewer iterations (ICT face, scale 2r). Cost: one conjugate-gradient solve.
 pub fn low_pass(
     op: &ScreenedPoisson,
     system: &CsMat<f64>,
@@ -94,7 +95,10 @@ pub fn low_pass(
     cg: &CgOptions,
 ) -> Vec<f64> {
     let zero = vec![[0.0; 3]; op.gradients().n_faces()];
-    screened_poisson(op, system, &zero, f, 1.0 / (scale * scale), cg).0
+    let b = op.rhs(&zero, f, 1.0 / (scale * scale));
+    let mut u = vec![0.0; f.len()];
+    conjugate_gradient(system, &b, &mut u, cg);
+    u
 }
 
 /// The low pass of every channel of `tex` (#V) at length scale `scale` (see the module doc),

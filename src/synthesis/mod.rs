@@ -6,8 +6,10 @@
 //! symmetrically ([`crate::segment`]), every symmetric pair of grown patches takes the subject
 //! with the least colour error over both patches ([`select`]), and the chosen patches are
 //! Poisson-blended, screened towards the target ([`blend`], using [`crate::poisson`]).
-//! [`metrics`] measures imported detail, seams and fidelity; [`pipeline`] runs it all.
+//! [`metrics`] measures imported detail, seams and fidelity; [`pipeline`] runs it all;
+//! [`atlas`] writes a result back to a texture image through the mesh's UVs.
 
+pub mod atlas;
 pub mod blend;
 pub mod database;
 pub mod error;

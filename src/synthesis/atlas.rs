@@ -1,0 +1,322 @@
+//! Writing a per-vertex texture back to a texture atlas through the mesh's UVs (paper §6.2:
+//! the database and the result are textures of the face; ours live on the vertices, and a
+//! mesh with UVs gets its result as an image too).
+//!
+//! Every triangle is rasterised in UV space: a pixel whose position lies in the triangle takes
+//! the barycentric interpolation of the triangle's vertex colours. The pixel ↔ UV convention
+//! is the one the database reader samples with ([`super::database`]): pixel (x, y) of a W × H
+//! image is u = x / (W − 1), v = 1 − y / (H − 1) (v = 0 at the bottom row, as in OBJ), so an
+//! image read into vertex colours and written back lands on the same pixels. Then `gutter`
+//! passes of dilation grow the charts outwards: an empty pixel next to filled ones takes their
+//! mean, so that bilinear and mip-mapped lookups near chart borders do not blend in the
+//! background.
+//!
+//! UVs outside [0, 1]² follow the UDIM convention (ICT-FaceKit's face and head use u up to 7):
+//! tile (i, j) holds u ∈ [i, i + 1), v ∈ [j, j + 1) and is numbered 1001 + i + 10 j; a face
+//! belongs to the tile of its UV centroid (faces whose corners span several tiles are left
+//! out), and [`atlas_tiles`] gives one image per tile used. Components whose charts overlap in
+//! one tile (ICT's eyeballs and eye occlusions reuse tile 1001 of the face) are drawn under the
+//! tile's largest component, so they only show through its holes.
+
+use super::texture::Texture;
+use crate::TriMesh;
+use rayon::prelude::*;
+
+/// Pixel positions of UV `uv` in a `width` × `height` image (see the module doc).
+fn to_pixel(uv: [f64; 2], width: u32, height: u32) -> [f64; 2] {
+    [
+        uv[0] * (width.max(2) - 1) as f64,
+        (1.0 - uv[1]) * (height.max(2) - 1) as f64,
+    ]
+}
+
+/// How far (in UV units) a face's corners may leave its tile; faces reaching further span
+/// tiles, have no image of their own and are left out.
+const TILE_MARGIN: f64 = 1e-3;
+
+/// One atlas image per UDIM tile used by `corner_uvs` (see the module doc), as (tile number,
+/// image) in increasing tile order, each `size` × `size` pixels with `gutter` dilation passes
+/// and `background` elsewhere. Tiles with u or v tile index outside 0..10 are skipped.
+/// Returns `None` when `corner_uvs` does not have 3 · #F entries or `tex` has not #V.
+/// Cost: [`atlas_image`] per tile, tiles in parallel.
+pub fn atlas_tiles(
+    mesh: &TriMesh,
+    corner_uvs: &[[f64; 2]],
+    tex: &Texture,
+    size: u32,
+    gutter: u32,
+    background: [u8; 3],
+) -> Option<Vec<(u32, image::RgbImage)>> {
+    if corner_uvs.len() != 3 * mesh.n_faces() || tex.len() != mesh.n_vertices() {
+        return None;
+    }
+    let tile_of = |t: usize| -> Option<u32> {
+        let c = corner_uvs[3 * t..3 * t + 3]
+            .iter()
+            .fold([0.0; 2], |a, uv| [a[0] + uv[0] / 3.0, a[1] + uv[1] / 3.0]);
+        let (i, j) = (c[0].floor(), c[1].floor());
+        let inside = corner_uvs[3 * t..3 * t + 3].iter().all(|uv| {
+            (i - TILE_MARGIN..=i + 1.0 + TILE_MARGIN).contains(&uv[0])
+                && (j - TILE_MARGIN..=j + 1.0 + TILE_MARGIN).contains(&uv[1])
+        });
+        (inside && (0.0..10.0).contains(&i) && (0.0..10.0).contains(&j))
+            .then(|| 1001 + i as u32 + 10 * j as u32)
+    };
+    // Faces by tile, then, within a tile, the tile's largest component (by 3D area) last.
+    let comp = mesh.components();
+    let areas = mesh.face_areas();
+    let mut keyed: Vec<(u32, u32, usize)> = (0..mesh.n_faces())
+        .filter_map(|t| tile_of(t).map(|tile| (tile, comp[mesh.triangles()[t][0] as usize], t)))
+        .collect();
+    keyed.sort_unstable();
+    let groups: Vec<&[(u32, u32, usize)]> = keyed.chunk_by(|a, b| a.0 == b.0).collect();
+    let out = groups
+        .par_iter()
+        .map(|&group| {
+            let tile = group[0].0;
+            let mut by_comp: Vec<(u32, f64)> = Vec::new();
+            for &(_, c, t) in group {
+                match by_comp.last_mut() {
+                    Some((last, a)) if *last == c => *a += areas[t],
+                    _ => by_comp.push((c, areas[t])),
+                }
+            }
+            let main = by_comp
+                .iter()
+                .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
+                .map_or(0, |m| m.0);
+            let faces: Vec<usize> = group
+                .iter()
+                .filter(|k| k.1 != main)
+                .chain(group.iter().filter(|k| k.1 == main))
+                .map(|k| k.2)
+                .collect();
+            let (i, j) = (((tile - 1001) % 10) as f64, ((tile - 1001) / 10) as f64);
+            let img = rasterize(
+                mesh,
+                corner_uvs,
+                tex,
+                &faces,
+                [i, j],
+                [size, size],
+                gutter,
+                background,
+            );
+            (tile, img)
+        })
+        .collect();
+    Some(out)
+}
+
+/// The atlas image of `tex` (#V colours, 0..=1, clamped) on `mesh` with per-corner UVs
+/// `corner_uvs` (3 · #F, in triangle order), `width` × `height` pixels (each ≥ 1), chart
+/// borders dilated by `gutter` pixels. Pixels no chart reaches stay `background`. Returns the
+/// image, row-major from the top row. Deterministic. Cost O(Σ_faces UV-bounding-box pixels +
+/// gutter · width · height).
+///
+/// Returns `None` when `corner_uvs` does not have 3 · #F entries or `tex` has not #V.
+pub fn atlas_image(
+    mesh: &TriMesh,
+    corner_uvs: &[[f64; 2]],
+    tex: &Texture,
+    width: u32,
+    height: u32,
+    gutter: u32,
+    background: [u8; 3],
+) -> Option<image::RgbImage> {
+    if corner_uvs.len() != 3 * mesh.n_faces() || tex.len() != mesh.n_vertices() {
+        return None;
+    }
+    let faces: Vec<usize> = (0..mesh.n_faces()).collect();
+    Some(rasterize(
+        mesh,
+        corner_uvs,
+        tex,
+        &faces,
+        [0.0, 0.0],
+        [width, height],
+        gutter,
+        background,
+    ))
+}
+
+/// Rasterises `faces` in order (later ones on top), UVs shifted by −`origin`, into a
+/// `size[0]` × `size[1]` image with `gutter` dilation passes (lengths checked by the callers).
+#[allow(clippy::too_many_arguments)]
+fn rasterize(
+    mesh: &TriMesh,
+    corner_uvs: &[[f64; 2]],
+    tex: &Texture,
+    faces: &[usize],
+    origin: [f64; 2],
+    size: [u32; 2],
+    gutter: u32,
+    background: [u8; 3],
+) -> image::RgbImage {
+    let [width, height] = size;
+    let (w, h) = (width.max(1) as usize, height.max(1) as usize);
+    let mut rgb = vec![[0.0f32; 3]; w * h];
+    let mut filled = vec![false; w * h];
+    for &t in faces {
+        let tri = mesh.triangles()[t];
+        let p = [0, 1, 2].map(|k| {
+            let uv = corner_uvs[3 * t + k];
+            to_pixel([uv[0] - origin[0], uv[1] - origin[1]], width, height)
+        });
+        let colors = tri.map(|v| tex.color(v as usize));
+        fill_triangle(&p, &colors, w, h, &mut rgb, &mut filled);
+    }
+    dilate(&mut rgb, &mut filled, w, h, gutter);
+    let mut img = image::RgbImage::from_pixel(w as u32, h as u32, image::Rgb(background));
+    for (i, (c, f)) in rgb.iter().zip(&filled).enumerate() {
+        if *f {
+            let px = c.map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8);
+            img.put_pixel((i % w) as u32, (i / w) as u32, image::Rgb(px));
+        }
+    }
+    img
+}
+
+/// Rasterises one triangle with pixel-space corners `p` and corner colours `colors` into
+/// `rgb`/`filled` (w × h): pixels whose integer position has barycentric coordinates all
+/// ≥ −1e-9. Degenerate (zero-area) UV triangles are skipped.
+fn fill_triangle(
+    p: &[[f64; 2]; 3],
+    colors: &[[f64; 3]; 3],
+    w: usize,
+    h: usize,
+    rgb: &mut [[f32; 3]],
+    filled: &mut [bool],
+) {
+    let area =
+        (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1]);
+    if area.is_nan() || area.abs() <= 1e-12 {
+        return;
+    }
+    let lo = |k: usize| p.iter().map(|q| q[k]).fold(f64::INFINITY, f64::min);
+    let hi = |k: usize| p.iter().map(|q| q[k]).fold(f64::NEG_INFINITY, f64::max);
+    let x0 = lo(0).ceil().max(0.0) as usize;
+    let y0 = lo(1).ceil().max(0.0) as usize;
+    let x1 = (hi(0).floor().min((w - 1) as f64)).max(-1.0);
+    let y1 = (hi(1).floor().min((h - 1) as f64)).max(-1.0);
+    if x1 < 0.0 || y1 < 0.0 {
+        return;
+    }
+    let (x1, y1) = (x1 as usize, y1 as usize);
+    for y in y0..=y1 {
+        for x in x0..=x1 {
+            let (px, py) = (x as f64, y as f64);
+            let edge = |a: [f64; 2], b: [f64; 2]| {
+                ((b[0] - a[0]) * (py - a[1]) - (px - a[0]) * (b[1] - a[1])) / area
+            };
+            let l = [edge(p[1], p[2]), edge(p[2], p[0]), edge(p[0], p[1])];
+            if l.iter().any(|&b| b < -1e-9) {
+                continue;
+            }
+            let i = y * w + x;
+            for c in 0..3 {
+                rgb[i][c] =
+                    (l[0] * colors[0][c] + l[1] * colors[1][c] + l[2] * colors[2][c]) as f32;
+            }
+            filled[i] = true;
+        }
+    }
+}
+
+/// `passes` rounds of dilation: each empty pixel with filled 8-neighbours takes their mean.
+fn dilate(rgb: &mut [[f32; 3]], filled: &mut [bool], w: usize, h: usize, passes: u32) {
+    let mut grow: Vec<(usize, [f32; 3])> = Vec::new();
+    for _ in 0..passes {
+        grow.clear();
+        for y in 0..h {
+            for x in 0..w {
+                if filled[y * w + x] {
+                    continue;
+                }
+                let (mut sum, mut n) = ([0.0f32; 3], 0);
+                for dy in -1i64..=1 {
+                    for dx in -1i64..=1 {
+                        let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                        if nx < 0 || ny < 0 || nx >= w as i64 || ny >= h as i64 {
+                            continue;
+                        }
+                        let j = ny as usize * w + nx as usize;
+                        if filled[j] {
+                            for c in 0..3 {
+                                sum[c] += rgb[j][c];
+                            }
+                            n += 1;
+                        }
+                    }
+                }
+                if n > 0 {
+                    grow.push((y * w + x, sum.map(|s| s / n as f32)));
+                }
+            }
+        }
+        if grow.is_empty() {
+            break;
+        }
+        for &(i, c) in &grow {
+            rgb[i] = c;
+            filled[i] = true;
+        }
+    }
+}
+
+/// Per-corner UVs (3 · #F) from per-vertex UVs (#V): corner k of face t takes the UV of its
+/// vertex. Cost O(#F).
+pub fn corner_uvs_from_vertices(mesh: &TriMesh, vertex_uvs: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    mesh.triangles()
+        .iter()
+        .flat_map(|t| t.map(|v| vertex_uvs.get(v as usize).copied().unwrap_or([0.0, 0.0])))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_unit_square_fills_with_interpolated_colours_and_dilates() {
+        // Two triangles covering UV [0, 0.5] × [0, 1] of a 5 × 3 image: pixel columns 0..=2.
+        let mesh = TriMesh::new(
+            vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [1.0, 1.0, 0.0],
+                [0.0, 1.0, 0.0],
+            ],
+            vec![[0, 1, 2], [0, 2, 3]],
+        )
+        .unwrap();
+        let uvs =
+            corner_uvs_from_vertices(&mesh, &[[0.0, 0.0], [0.5, 0.0], [0.5, 1.0], [0.0, 1.0]]);
+        // Red grows with u: 0 at u = 0, 1 at u = 0.5; green 0.5 everywhere.
+        let tex = Texture {
+            channels: [vec![0.0, 1.0, 1.0, 0.0], vec![0.5; 4], vec![0.0; 4]],
+        };
+        let img = atlas_image(&mesh, &uvs, &tex, 5, 3, 0, [9, 9, 9]).unwrap();
+        // Column x has u = x / 4: red = 2u = x / 2 for x ≤ 2.
+        for y in 0..3 {
+            assert_eq!(img.get_pixel(0, y).0, [0, 128, 0]);
+            assert_eq!(img.get_pixel(1, y).0, [128, 128, 0]);
+            assert_eq!(img.get_pixel(2, y).0, [255, 128, 0]);
+            assert_eq!(img.get_pixel(3, y).0, [9, 9, 9]);
+        }
+        // One gutter pass copies column 2 into column 3 (mean of its filled neighbours).
+        let img = atlas_image(&mesh, &uvs, &tex, 5, 3, 1, [9, 9, 9]).unwrap();
+        for y in 0..3 {
+            assert_eq!(img.get_pixel(3, y).0, [255, 128, 0]);
+            assert_eq!(img.get_pixel(4, y).0, [9, 9, 9]);
+        }
+        // Shifted by one tile in u, the square lands in tile 1002 with the same pixels.
+        let shifted: Vec<[f64; 2]> = uvs.iter().map(|uv| [uv[0] + 1.0, uv[1]]).collect();
+        let tiles = atlas_tiles(&mesh, &shifted, &tex, 5, 0, [9, 9, 9]).unwrap();
+        assert_eq!(tiles.len(), 1);
+        assert_eq!(tiles[0].0, 1002);
+        assert_eq!(tiles[0].1.get_pixel(1, 1).0, [128, 128, 0]);
+        // Wrong UV count: no image.
+        assert!(atlas_image(&mesh, &uvs[..3], &tex, 5, 3, 0, [0; 3]).is_none());
+    }
+}
