@@ -224,34 +224,37 @@ fn fill_triangle(
 }
 
 /// `passes` rounds of dilation: each empty pixel with filled 8-neighbours takes their mean.
+/// The first round scans the image, later ones only the neighbours of the pixels just grown.
 fn dilate(rgb: &mut [[f32; 3]], filled: &mut [bool], w: usize, h: usize, passes: u32) {
+    let neighbours = |i: usize| {
+        let (x, y) = ((i % w) as i64, (i / w) as i64);
+        (-1i64..=1)
+            .flat_map(move |dy| (-1i64..=1).map(move |dx| (x + dx, y + dy)))
+            .filter(move |&(nx, ny)| {
+                (nx, ny) != (x, y) && nx >= 0 && ny >= 0 && nx < w as i64 && ny < h as i64
+            })
+            .map(move |(nx, ny)| ny as usize * w + nx as usize)
+    };
+    let mut candidates: Vec<usize> = (0..w * h).filter(|&i| !filled[i]).collect();
     let mut grow: Vec<(usize, [f32; 3])> = Vec::new();
+    let mut queued = vec![false; w * h];
     for _ in 0..passes {
         grow.clear();
-        for y in 0..h {
-            for x in 0..w {
-                if filled[y * w + x] {
-                    continue;
-                }
-                let (mut sum, mut n) = ([0.0f32; 3], 0);
-                for dy in -1i64..=1 {
-                    for dx in -1i64..=1 {
-                        let (nx, ny) = (x as i64 + dx, y as i64 + dy);
-                        if nx < 0 || ny < 0 || nx >= w as i64 || ny >= h as i64 {
-                            continue;
-                        }
-                        let j = ny as usize * w + nx as usize;
-                        if filled[j] {
-                            for c in 0..3 {
-                                sum[c] += rgb[j][c];
-                            }
-                            n += 1;
-                        }
+        for &i in &candidates {
+            if filled[i] {
+                continue;
+            }
+            let (mut sum, mut n) = ([0.0f32; 3], 0);
+            for j in neighbours(i) {
+                if filled[j] {
+                    for c in 0..3 {
+                        sum[c] += rgb[j][c];
                     }
+                    n += 1;
                 }
-                if n > 0 {
-                    grow.push((y * w + x, sum.map(|s| s / n as f32)));
-                }
+            }
+            if n > 0 {
+                grow.push((i, sum.map(|s| s / n as f32)));
             }
         }
         if grow.is_empty() {
@@ -260,6 +263,19 @@ fn dilate(rgb: &mut [[f32; 3]], filled: &mut [bool], w: usize, h: usize, passes:
         for &(i, c) in &grow {
             rgb[i] = c;
             filled[i] = true;
+        }
+        candidates.clear();
+        for &(i, _) in &grow {
+            for j in neighbours(i) {
+                if !filled[j] && !queued[j] {
+                    queued[j] = true;
+                    candidates.push(j);
+                }
+            }
+        }
+        candidates.sort_unstable();
+        for &j in &candidates {
+            queued[j] = false;
         }
     }
 }
