@@ -294,3 +294,56 @@ fn ict_face_hybrid_is_symmetric_detailed_and_faithful() {
     assert!(s.reports.iter().all(|r| r.converged), "{:?}", s.reports);
     eprintln!("ICT: subjects {used:?}, {q:?}, solver {:?}", s.reports);
 }
+
+/// UVs given to `make-database` reach the loaded database (PLY face `texcoord`), and the atlas
+/// of a texture has one tile per UDIM tile used.
+#[test]
+fn database_uvs_round_trip_and_give_atlas_tiles() {
+    use meshpatch::synthesis::atlas::atlas_tiles;
+    use meshpatch::synthesis::database::database_files_with_uvs;
+    let f = fixture();
+    let mesh = &f.db.mesh;
+    // Planar UVs from x and y, the left half (x < 0) moved one tile to the right.
+    let (lo, hi) = mesh.bounding_box();
+    let uv = |p: [f64; 3]| {
+        let u = 0.05 + 0.9 * (p[0] - lo[0]) / (hi[0] - lo[0]);
+        let v = 0.05 + 0.9 * (p[1] - lo[1]) / (hi[1] - lo[1]);
+        [u, v]
+    };
+    let corners: Vec<[f64; 2]> = mesh
+        .triangles()
+        .iter()
+        .flat_map(|t| {
+            let left = t.iter().all(|&v| mesh.positions()[v as usize][0] < 0.0);
+            t.map(|v| {
+                let [u, w] = uv(mesh.positions()[v as usize]);
+                [if left { u + 1.0 } else { u }, w]
+            })
+        })
+        .collect();
+    let dir = tempfile::tempdir().unwrap();
+    let files =
+        database_files_with_uvs(&[mesh, mesh], &f.db.textures[..2], Some(&corners)).unwrap();
+    for (name, bytes) in files {
+        std::fs::write(dir.path().join(name), bytes).unwrap();
+    }
+    let db = load_database(dir.path()).unwrap();
+    let uvs = db.uvs.as_ref().expect("UVs kept");
+    assert_eq!(uvs.len(), corners.len());
+    let err = uvs
+        .iter()
+        .zip(&corners)
+        .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
+        .fold(0.0, f64::max);
+    assert!(err < 1e-6, "{err}");
+    // Wrong UV count: an error, not a file.
+    assert!(database_files_with_uvs(&[mesh], &f.db.textures[..1], Some(&corners[..3])).is_err());
+    let tiles = atlas_tiles(mesh, uvs, &db.textures[0], 64, 2, [0, 0, 0]).unwrap();
+    let numbers: Vec<u32> = tiles.iter().map(|t| t.0).collect();
+    assert_eq!(numbers, vec![1001, 1002]);
+    // Both tiles hold a chart (the creature halves at 64 × 64 pixels).
+    for (_, img) in &tiles {
+        let lit = img.pixels().filter(|p| p.0 != [0, 0, 0]).count();
+        assert!(lit > 200, "{lit} pixels");
+    }
+}
