@@ -4,7 +4,10 @@
 //!
 //! `texsynth make-database [--mesh MESH]... [-n 12] [--seed S] -o DBDIR` writes N procedural
 //! subjects; `texsynth DBDIR [--target MESH | --random --seed S] ... -o OUTDIR` synthesizes;
-//! without arguments it does both on the built-in creature, in memory.
+//! without arguments it does both on the built-in creature, in memory. Outputs: the
+//! synthesized, target and identity-map PLYs (with the database's UVs when it has them),
+//! `synthesized_atlas.png` or one `synthesized_atlas.<UDIM>.png` per UV tile when it has UVs,
+//! `preview.png`, `symmetry.txt`, `patch_labels.txt`, `subject_labels.txt`, `report.json`.
 
 #[path = "../common/mod.rs"]
 mod common;
