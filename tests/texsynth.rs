@@ -1,5 +1,7 @@
 //! Quality gates of texture synthesis (paper §6.2) on the built-in creature with a procedural
-//! database of 16 subjects and a one-component PCA target.
+//! database of 16 subjects and a one-component PCA target, and on the ICT face (shared data).
+
+mod common;
 
 use meshpatch::segment::SegmentError;
 use meshpatch::shapes::creature;
@@ -30,6 +32,7 @@ fn fixture() -> &'static Fixture {
             names: (0..16).map(|s| format!("s{s}")).collect(),
             mesh: shape.mesh,
             textures,
+            uvs: None,
         };
         let target = PcaModel::fit(&db.textures).unwrap().sample(1, 0).0;
         Fixture {
@@ -43,17 +46,17 @@ fn fixture() -> &'static Fixture {
 fn run(opts: &SynthOptions) -> (Synthesis, Quality) {
     let f = fixture();
     let s = synthesize(&f.db, &f.target, &f.partner, opts, &|_| {}).unwrap();
-    let q = evaluate(&f.db, &f.target, &s, &opts.cg);
+    let q = evaluate(&f.db, &f.target, &s);
     (s, q)
 }
 
-/// Subject of each vertex's core patch.
+/// Subject of each vertex's core patch (`u32::MAX` for a vertex in no patch).
 fn vertex_subjects(s: &Synthesis) -> Vec<u32> {
     s.segmentation
         .sampling
         .labels
         .iter()
-        .map(|&l| s.subject[l as usize])
+        .map(|&l| s.subject.get(l as usize).copied().unwrap_or(u32::MAX))
         .collect()
 }
 
@@ -203,4 +206,144 @@ fn bad_inputs_give_clear_errors() {
             expected: 8194
         }
     ));
+}
+
+/// The ICT face (26,719 vertices, 56 components): 6 procedural subjects on the neutral mesh and
+/// identity000..004, mirror map from the x = 0 plane, and a smooth target — the one-component
+/// PCA realisation low-passed at the patch radius (with 6 subjects a raw realisation still
+/// carries a large share of their detail, unlike a morphable model built from many faces).
+#[test]
+fn ict_face_hybrid_is_symmetric_detailed_and_faithful() {
+    use meshpatch::poisson::{CgOptions, ScreenedPoisson};
+    use meshpatch::symmetry::{derive_from_plane, Axis, DeriveOptions, Plane};
+    use meshpatch::synthesis::database::mean_shape;
+    use meshpatch::synthesis::metrics::low_pass_texture;
+    let Some(dir) = common::shared("ict_face") else {
+        return;
+    };
+    let names = [
+        "generic_neutral_mesh.obj",
+        "identity000.obj",
+        "identity001.obj",
+        "identity002.obj",
+        "identity003.obj",
+        "identity004.obj",
+    ];
+    let meshes: Vec<_> = names
+        .iter()
+        .map(|n| meshpatch::mesh::io::read_mesh(&dir.join(n)).unwrap().mesh)
+        .collect();
+    let mesh = mean_shape(meshes.iter()).unwrap();
+    assert_eq!(mesh.n_vertices(), 26_719);
+    let partner = derive_from_plane(
+        &mesh,
+        &Plane::axis(Axis::X, &mesh),
+        &DeriveOptions::default(),
+    )
+    .map
+    .as_slice()
+    .to_vec();
+    let n = names.len();
+    let opts = ProceduralOptions {
+        n_subjects: n,
+        seed: 0,
+        ..ProceduralOptions::default()
+    };
+    let textures = procedural_textures(&mesh, &partner, &opts);
+    let raw = PcaModel::fit(&textures).unwrap().sample(1, 0).0;
+    let area: f64 = mesh.face_areas().iter().sum();
+    let r = (area / (std::f64::consts::PI * 200.0)).sqrt();
+    let op = ScreenedPoisson::new(&mesh);
+    let target = low_pass_texture(&op, r, &raw, &CgOptions::default());
+    let db = Database {
+        names: names.iter().map(|s| s.to_string()).collect(),
+        mesh,
+        textures,
+        uvs: None,
+    };
+    let s = synthesize(&db, &target, &partner, &SynthOptions::default(), &|_| {}).unwrap();
+    let q = evaluate(&db, &target, &s);
+    assert_eq!(s.subject.len(), 200);
+    let pair_of = &s.segmentation.patches.pair_of;
+    assert!(
+        pair_of
+            .iter()
+            .enumerate()
+            .filter(|(m, &p)| p as usize != *m)
+            .count()
+            > 100
+    );
+    for (m, &p) in pair_of.iter().enumerate() {
+        assert_eq!(s.subject[m], s.subject[p as usize], "pair {m}–{p}");
+    }
+    let per_vertex = vertex_subjects(&s);
+    let broken = (0..partner.len())
+        .filter(|&v| per_vertex[v] != per_vertex[partner[v] as usize])
+        .count();
+    assert_eq!(broken, 0, "vertices whose mirror has another subject");
+    let mut used = s.subject.clone();
+    used.sort_unstable();
+    used.dedup();
+    assert!(used.len() >= 4, "only subjects {used:?} chosen");
+    assert!(q.hf_result >= 3.0 * q.hf_target, "{q:?}");
+    assert!(
+        q.hf_result <= 2.0 * q.hf_database && q.hf_result >= 0.5 * q.hf_database,
+        "{q:?}"
+    );
+    assert!(q.low_pass_difference < 0.03, "{q:?}");
+    assert!(s.reports.iter().all(|r| r.converged), "{:?}", s.reports);
+    eprintln!("ICT: subjects {used:?}, {q:?}, solver {:?}", s.reports);
+}
+
+/// UVs given to `make-database` reach the loaded database (PLY face `texcoord`), and the atlas
+/// of a texture has one tile per UDIM tile used.
+#[test]
+fn database_uvs_round_trip_and_give_atlas_tiles() {
+    use meshpatch::synthesis::atlas::atlas_tiles;
+    use meshpatch::synthesis::database::database_files_with_uvs;
+    let f = fixture();
+    let mesh = &f.db.mesh;
+    // Planar UVs from x and y, the left half (x < 0) moved one tile to the right.
+    let (lo, hi) = mesh.bounding_box();
+    let uv = |p: [f64; 3]| {
+        let u = 0.05 + 0.9 * (p[0] - lo[0]) / (hi[0] - lo[0]);
+        let v = 0.05 + 0.9 * (p[1] - lo[1]) / (hi[1] - lo[1]);
+        [u, v]
+    };
+    let corners: Vec<[f64; 2]> = mesh
+        .triangles()
+        .iter()
+        .flat_map(|t| {
+            let left = t.iter().all(|&v| mesh.positions()[v as usize][0] < 0.0);
+            t.map(|v| {
+                let [u, w] = uv(mesh.positions()[v as usize]);
+                [if left { u + 1.0 } else { u }, w]
+            })
+        })
+        .collect();
+    let dir = tempfile::tempdir().unwrap();
+    let files =
+        database_files_with_uvs(&[mesh, mesh], &f.db.textures[..2], Some(&corners)).unwrap();
+    for (name, bytes) in files {
+        std::fs::write(dir.path().join(name), bytes).unwrap();
+    }
+    let db = load_database(dir.path()).unwrap();
+    let uvs = db.uvs.as_ref().expect("UVs kept");
+    assert_eq!(uvs.len(), corners.len());
+    let err = uvs
+        .iter()
+        .zip(&corners)
+        .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
+        .fold(0.0, f64::max);
+    assert!(err < 1e-6, "{err}");
+    // Wrong UV count: an error, not a file.
+    assert!(database_files_with_uvs(&[mesh], &f.db.textures[..1], Some(&corners[..3])).is_err());
+    let tiles = atlas_tiles(mesh, uvs, &db.textures[0], 64, 2, [0, 0, 0]).unwrap();
+    let numbers: Vec<u32> = tiles.iter().map(|t| t.0).collect();
+    assert_eq!(numbers, vec![1001, 1002]);
+    // Both tiles hold a chart (the creature halves at 64 × 64 pixels).
+    for (_, img) in &tiles {
+        let lit = img.pixels().filter(|p| p.0 != [0, 0, 0]).count();
+        assert!(lit > 200, "{lit} pixels");
+    }
 }

@@ -4,7 +4,10 @@
 //!
 //! `texsynth make-database [--mesh MESH]... [-n 12] [--seed S] -o DBDIR` writes N procedural
 //! subjects; `texsynth DBDIR [--target MESH | --random --seed S] ... -o OUTDIR` synthesizes;
-//! without arguments it does both on the built-in creature, in memory.
+//! without arguments it does both on the built-in creature, in memory. Outputs: the
+//! synthesized, target and identity-map PLYs (with the database's UVs when it has them),
+//! `synthesized_atlas.png` or one `synthesized_atlas.<UDIM>.png` per UV tile when it has UVs,
+//! `preview.png`, `symmetry.txt`, `patch_labels.txt`, `subject_labels.txt`, `report.json`.
 
 #[path = "../common/mod.rs"]
 mod common;
@@ -14,18 +17,24 @@ use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use meshpatch::mesh::io::{encode_ply, parse_mesh};
 use meshpatch::mesh::{Attributes, NONE};
+use meshpatch::poisson::{CgOptions, ScreenedPoisson};
 use meshpatch::render::{render_shaded, Camera, ShadeOptions};
 use meshpatch::segment::Progress;
 use meshpatch::symmetry::{
     derive_auto, derive_from_plane, read_symmetry_for, Axis, DeriveOptions, Plane, SymmetryMap,
 };
-use meshpatch::synthesis::database::{check_connectivity, database_files, mean_shape};
+use meshpatch::synthesis::atlas::atlas_tiles;
+use meshpatch::synthesis::database::{
+    check_connectivity, corner_uvs, database_files_with_uvs, mean_shape,
+};
+use meshpatch::synthesis::metrics::low_pass_texture;
 use meshpatch::synthesis::{
     evaluate, load_database, procedural_textures, synthesize, CompatibilityOptions, Database,
     PcaModel, ProceduralOptions, SynthOptions, Synthesis, Texture,
 };
 use meshpatch::timings::Timings;
 use meshpatch::TriMesh;
+use rayon::prelude::*;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -88,6 +97,11 @@ struct SynthArgs {
     /// Principal components of the random target (few: a smooth, morphable-model-like face).
     #[arg(long, default_value_t = 1)]
     components: usize,
+    /// Low-pass the random target at this many patch radii (0: none). A PCA realisation of a
+    /// small database still carries much of its subjects' detail; 1 makes it smooth, like a
+    /// morphable-model face built from many people.
+    #[arg(long, default_value_t = 0.0)]
+    smooth_target: f64,
     /// Symmetry map file (0-based partner per line); default DBDIR/symmetry.txt.
     #[arg(long, conflicts_with = "mirror")]
     sym: Option<PathBuf>,
@@ -106,6 +120,10 @@ struct SynthArgs {
     /// Ablation: asymmetric segmentation and independent choices.
     #[arg(long)]
     asymmetric: bool,
+    /// Ablation: choose subjects by the plain Euclidean colour error (the paper's) instead of
+    /// the error after removing each patch's mean colour difference.
+    #[arg(long)]
+    euclidean_error: bool,
     /// Choose subjects jointly over the patch graph (iterated conditional modes).
     #[arg(long)]
     compatibility: bool,
@@ -115,6 +133,11 @@ struct SynthArgs {
     /// Screening length of the blending in patch radii.
     #[arg(long, default_value_t = 4.0)]
     screening: f64,
+    /// Width and height in pixels of the atlas images, written when the database has UVs:
+    /// `synthesized_atlas.png`, or `synthesized_atlas.<UDIM>.png` per tile (e.g. 1001, 1002)
+    /// when the UVs leave [0, 1]². 0: no atlas.
+    #[arg(long, default_value_t = 1024)]
+    atlas_size: u32,
     /// Output directory.
     #[arg(short, long, default_value = "texsynth_out")]
     output: PathBuf,
@@ -147,6 +170,7 @@ struct Built {
 
 /// Procedural subjects on the given meshes (or the creature), cycling through the meshes.
 fn build_database(paths: &[PathBuf], n: usize, seed: u64, mirror: &str) -> Result<Built> {
+    let mut uvs = None;
     let (meshes, symmetry) = if paths.is_empty() {
         let shape = meshpatch::shapes::creature(common::DEFAULT_RESOLUTION);
         let map = SymmetryMap::from_vec(shape.symmetry)?;
@@ -155,7 +179,11 @@ fn build_database(paths: &[PathBuf], n: usize, seed: u64, mirror: &str) -> Resul
         let mut meshes = Vec::new();
         for p in paths {
             let bytes = std::fs::read(p).with_context(|| format!("cannot read {}", p.display()))?;
-            meshes.push(parse_mesh(&bytes, p)?.mesh);
+            let loaded = parse_mesh(&bytes, p)?;
+            if uvs.is_none() {
+                uvs = corner_uvs(&loaded.mesh, &loaded.attributes);
+            }
+            meshes.push(loaded.mesh);
         }
         for (p, m) in paths.iter().zip(&meshes).skip(1) {
             let name = p.display().to_string();
@@ -180,6 +208,7 @@ fn build_database(paths: &[PathBuf], n: usize, seed: u64, mirror: &str) -> Resul
             mesh: mean,
             names,
             textures,
+            uvs,
         },
         symmetry,
         meshes,
@@ -212,7 +241,7 @@ fn make_database(args: &MakeArgs) -> Result<()> {
     let geometry: Vec<&TriMesh> = (0..args.n)
         .map(|s| &built.meshes[s % built.meshes.len()])
         .collect();
-    let files = database_files(&geometry, &built.db.textures)?;
+    let files = database_files_with_uvs(&geometry, &built.db.textures, built.db.uvs.as_deref())?;
     timings.time("write", || -> Result<()> {
         std::fs::create_dir_all(&args.output)
             .with_context(|| format!("cannot create {}", args.output.display()))?;
@@ -293,6 +322,7 @@ fn run(args: &SynthArgs) -> Result<()> {
         seeds: args.seeds.clone(),
         seed: args.seed,
         symmetric: !args.asymmetric,
+        centred_errors: !args.euclidean_error,
         compatibility: args.compatibility.then_some(CompatibilityOptions {
             weight: args.compatibility_weight,
             ..CompatibilityOptions::default()
@@ -307,7 +337,7 @@ fn run(args: &SynthArgs) -> Result<()> {
     for (stage, secs) in synthesis.timings.stages() {
         timings.add(stage, *secs);
     }
-    let quality = timings.time("metrics", || evaluate(&db, &target, &synthesis, &opts.cg));
+    let quality = timings.time("quality", || evaluate(&db, &target, &synthesis));
     eprintln!(
         "texsynth: {} patches from {} subjects; high-frequency energy target {:.3e}, result \
          {:.3e}, database {:.3e}; {} seam edges, disagreement {:.3e}; low-pass difference {:.4}",
@@ -355,7 +385,28 @@ fn target(args: &SynthArgs, db: &Database) -> Result<Texture> {
         return Ok(Texture::from_colors(&colors));
     }
     let model = PcaModel::fit(&db.textures)?;
-    Ok(model.sample(args.components, args.seed).0)
+    let raw = model.sample(args.components, args.seed).0;
+    if !(args.smooth_target.is_finite() && args.smooth_target >= 0.0) {
+        bail!(
+            "--smooth-target must be a non-negative number of patch radii, got {}",
+            args.smooth_target
+        );
+    }
+    if args.smooth_target == 0.0 {
+        return Ok(raw);
+    }
+    let area: f64 = db.mesh.face_areas().iter().sum();
+    let radius = (area / (std::f64::consts::PI * args.patches.max(1) as f64)).sqrt();
+    let op = ScreenedPoisson::new(&db.mesh);
+    Ok(low_pass_texture(
+        &op,
+        args.smooth_target * radius,
+        &raw,
+        &CgOptions {
+            tolerance: 1e-4,
+            ..CgOptions::default()
+        },
+    ))
 }
 
 fn progress_bar(samples: usize) -> ProgressBar {
@@ -409,9 +460,10 @@ fn labels_text(values: impl Iterator<Item = u32>) -> String {
     s
 }
 
-fn ply(mesh: &TriMesh, colors: Vec<[f32; 3]>) -> Result<Vec<u8>> {
+fn ply(mesh: &TriMesh, colors: Vec<[f32; 3]>, uvs: Option<&[[f64; 2]]>) -> Result<Vec<u8>> {
     let attrs = Attributes {
         vertex_colors: Some(colors),
+        corner_uvs: uvs.map(<[_]>::to_vec),
         ..Attributes::default()
     };
     Ok(encode_ply(mesh, &attrs)?)
@@ -421,6 +473,20 @@ fn png(image: &image::RgbImage) -> Result<Vec<u8>> {
     let mut bytes = std::io::Cursor::new(Vec::new());
     image.write_to(&mut bytes, image::ImageFormat::Png)?;
     Ok(bytes.into_inner())
+}
+
+/// PNG with fast compression (atlas tiles: several megapixels each).
+fn png_fast(image: &image::RgbImage) -> Result<Vec<u8>> {
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    use image::ImageEncoder;
+    let mut bytes = Vec::new();
+    PngEncoder::new_with_quality(&mut bytes, CompressionType::Fast, FilterType::Sub).write_image(
+        image.as_raw(),
+        image.width(),
+        image.height(),
+        image::ExtendedColorType::Rgb8,
+    )?;
+    Ok(bytes)
 }
 
 /// Every output file in memory, as (name, bytes).
@@ -482,9 +548,9 @@ fn outputs(
         "subjects": db.names,
         "vertices": mesh.n_vertices(),
         "faces": mesh.n_faces(),
-        "target": args.target.as_ref().map_or(format!("random PCA realisation, seed {}, {} components", args.seed, args.components), |p| p.display().to_string()),
+        "target": args.target.as_ref().map_or(format!("random PCA realisation, seed {}, {} components, low-passed at {} patch radii", args.seed, args.components, args.smooth_target), |p| p.display().to_string()),
         "parameters": {"patches": opts.n_patches, "overlap": opts.overlap, "seeds": opts.seeds,
-            "symmetric": opts.symmetric, "compatibility": opts.compatibility,
+            "symmetric": opts.symmetric, "centred_errors": opts.centred_errors, "compatibility": opts.compatibility,
             "screening_patch_radii": opts.screening, "lambda": s.lambda, "patch_radius": s.patch_radius},
         "symmetry_self_symmetric": symmetry.n_self_symmetric(),
         "segmentation": {"su_grown": s.segmentation.su_grown, "ss_grown": s.segmentation.ss_grown},
@@ -494,7 +560,8 @@ fn outputs(
         "quality": quality,
         "timings": s.timings.stages().iter().map(|(k, v)| json!({k.clone(): v})).collect::<Vec<_>>(),
     });
-    Ok(vec![
+    let uvs = db.uvs.as_deref();
+    let mut files = vec![
         ("symmetry.txt".into(), symmetry_text(symmetry).into_bytes()),
         (
             "patch_labels.txt".into(),
@@ -504,10 +571,33 @@ fn outputs(
             "subject_labels.txt".into(),
             labels_text(labels.iter().map(|&l| subject_of(l))).into_bytes(),
         ),
-        ("synthesized.ply".into(), ply(mesh, s.texture.to_colors())?),
-        ("target.ply".into(), ply(mesh, target.to_colors())?),
-        ("identity.ply".into(), ply(mesh, identity)?),
+        (
+            "synthesized.ply".into(),
+            ply(mesh, s.texture.to_colors(), uvs)?,
+        ),
+        ("target.ply".into(), ply(mesh, target.to_colors(), uvs)?),
+        ("identity.ply".into(), ply(mesh, identity, uvs)?),
         ("preview.png".into(), png(&preview)?),
         ("report.json".into(), serde_json::to_vec_pretty(&report)?),
-    ])
+    ];
+    if let Some(uvs) = uvs.filter(|_| args.atlas_size > 0) {
+        let size = args.atlas_size;
+        let tiles = atlas_tiles(mesh, uvs, &s.texture, size, 4, [0, 0, 0]).unwrap_or_default();
+        let single = tiles.len() == 1 && tiles[0].0 == 1001;
+        let encoded: Vec<Result<(String, Vec<u8>)>> = tiles
+            .par_iter()
+            .map(|(tile, img)| {
+                let name = if single {
+                    "synthesized_atlas.png".to_string()
+                } else {
+                    format!("synthesized_atlas.{tile}.png")
+                };
+                Ok((name, png_fast(img)?))
+            })
+            .collect();
+        for e in encoded {
+            files.push(e?);
+        }
+    }
+    Ok(files)
 }
