@@ -91,3 +91,29 @@ pub fn write_png(path: &Path, image: &image::RgbImage) -> Result<()> {
         .with_context(|| format!("cannot encode {}", path.display()))?;
     write_output(path, bytes.get_ref())
 }
+
+/// A progress bar for a segmentation of `samples` patches (hidden when stderr is not a terminal).
+pub fn segment_progress_bar(samples: usize) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(samples as u64);
+    let style = indicatif::ProgressStyle::with_template("{msg:9} [{bar:40}] {pos}/{len} {elapsed}")
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+        .progress_chars("=> ");
+    bar.set_style(style);
+    bar.set_message("sampling");
+    bar
+}
+
+/// Shows a segmentation progress report on `bar` (sampling, then growing).
+pub fn show_segment_progress(bar: &indicatif::ProgressBar, p: meshpatch::segment::Progress) {
+    use meshpatch::segment::Progress;
+    match p {
+        Progress::Sampling { done, .. } => bar.set_position(done as u64),
+        Progress::Growing { done, total } => {
+            if bar.message() != "growing" {
+                bar.set_message("growing");
+                bar.set_length(total as u64);
+            }
+            bar.set_position(done as u64);
+        }
+    }
+}

@@ -3,13 +3,10 @@
 
 use crate::common;
 use anyhow::{Context, Result};
-use indicatif::{ProgressBar, ProgressStyle};
 use meshpatch::mesh::{Attributes, LoadedMesh, NONE};
 use meshpatch::render::{render_preview_oriented, PreviewAxes};
 use meshpatch::segment::colors::{patch_colors, vertex_colors};
-use meshpatch::segment::{
-    report, segment, FpsMode, GrowingDistance, Progress, SegmentOptions, Segmentation,
-};
+use meshpatch::segment::{report, segment, FpsMode, GrowingDistance, SegmentOptions, Segmentation};
 use meshpatch::symmetry::{
     derive_auto, derive_from_plane, read_symmetry_for, write_symmetry, Axis, DeriveOptions,
     DerivedSymmetry, Plane, SymmetryMap,
@@ -113,9 +110,9 @@ pub fn run(args: Args) -> Result<()> {
         },
         ..SegmentOptions::default()
     };
-    let bar = progress_bar(args.patches.min(loaded.mesh.n_vertices()));
+    let bar = common::segment_progress_bar(args.patches.min(loaded.mesh.n_vertices()));
     let seg = segment(&loaded.mesh, symmetry.map.as_slice(), &opts, &|p| {
-        show(&bar, p)
+        common::show_segment_progress(&bar, p)
     })
     .with_context(|| format!("cannot segment {name}"))?;
     bar.finish_and_clear();
@@ -135,29 +132,6 @@ pub fn run(args: Args) -> Result<()> {
     eprintln!("meshpatch: wrote {}", args.output.display());
     common::report_timings(args.timings, &timings);
     Ok(())
-}
-
-fn progress_bar(samples: usize) -> ProgressBar {
-    let bar = ProgressBar::new(samples as u64);
-    let style = ProgressStyle::with_template("{msg:9} [{bar:40}] {pos}/{len} {elapsed}")
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> ");
-    bar.set_style(style);
-    bar.set_message("sampling");
-    bar
-}
-
-fn show(bar: &ProgressBar, p: Progress) {
-    match p {
-        Progress::Sampling { done, .. } => bar.set_position(done as u64),
-        Progress::Growing { done, total } => {
-            if bar.message() != "growing" {
-                bar.set_message("growing");
-                bar.set_length(total as u64);
-            }
-            bar.set_position(done as u64);
-        }
-    }
 }
 
 /// The symmetry map from `--sym`, `--mirror`, the built-in creature, or the identity.

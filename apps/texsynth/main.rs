@@ -14,12 +14,10 @@ mod common;
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand};
-use indicatif::{ProgressBar, ProgressStyle};
 use meshpatch::mesh::io::{encode_ply, parse_mesh};
 use meshpatch::mesh::{Attributes, NONE};
 use meshpatch::poisson::{CgOptions, ScreenedPoisson};
 use meshpatch::render::{render_shaded, Camera, ShadeOptions};
-use meshpatch::segment::Progress;
 use meshpatch::symmetry::{
     derive_auto, derive_from_plane, read_symmetry_for, Axis, DeriveOptions, Plane, SymmetryMap,
 };
@@ -330,9 +328,11 @@ fn run(args: &SynthArgs) -> Result<()> {
         screening: args.screening,
         ..SynthOptions::default()
     };
-    let bar = progress_bar(args.patches);
-    let synthesis = synthesize(&db, &target, symmetry.as_slice(), &opts, &|p| show(&bar, p))
-        .context("synthesis failed")?;
+    let bar = common::segment_progress_bar(args.patches);
+    let synthesis = synthesize(&db, &target, symmetry.as_slice(), &opts, &|p| {
+        common::show_segment_progress(&bar, p)
+    })
+    .context("synthesis failed")?;
     bar.finish_and_clear();
     for (stage, secs) in synthesis.timings.stages() {
         timings.add(stage, *secs);
@@ -407,29 +407,6 @@ fn target(args: &SynthArgs, db: &Database) -> Result<Texture> {
             ..CgOptions::default()
         },
     ))
-}
-
-fn progress_bar(samples: usize) -> ProgressBar {
-    let bar = ProgressBar::new(samples as u64);
-    let style = ProgressStyle::with_template("{msg:9} [{bar:40}] {pos}/{len} {elapsed}")
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> ");
-    bar.set_style(style);
-    bar.set_message("sampling");
-    bar
-}
-
-fn show(bar: &ProgressBar, p: Progress) {
-    match p {
-        Progress::Sampling { done, .. } => bar.set_position(done as u64),
-        Progress::Growing { done, total } => {
-            if bar.message() != "growing" {
-                bar.set_message("growing");
-                bar.set_length(total as u64);
-            }
-            bar.set_position(done as u64);
-        }
-    }
 }
 
 /// A distinct colour per subject (golden-ratio hues).
