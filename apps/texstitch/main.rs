@@ -21,7 +21,8 @@ use meshpatch::texture::cameras::{check_in_front, encode_json};
 use meshpatch::texture::metrics::{mean_color_error, seam_energy};
 use meshpatch::texture::synthetic::{builtin_scene, synthetic_scene, SurfaceTexture};
 use meshpatch::texture::{
-    prepare, read_views, Method, PipelineOptions, Prepared, StitchOptions, ViewImage, ViewSpec,
+    prepare, read_views, Method, PipelineOptions, Prepared, SampleOptions, StitchOptions,
+    ViewImage, ViewSpec,
 };
 use meshpatch::timings::Timings;
 use rayon::prelude::*;
@@ -64,6 +65,16 @@ struct Common {
     /// CG iteration cap per channel.
     #[arg(long, default_value_t = 2000)]
     max_iterations: usize,
+    /// Colour key of a dark backdrop: pixels with every channel ≤ this (0..1) are ignored.
+    #[arg(long)]
+    color_key: Option<f32>,
+    /// Ignore samples within this fraction of the image size of a silhouette, depth jump or
+    /// ignored pixel.
+    #[arg(long, default_value_t = 0.0)]
+    edge_margin: f64,
+    /// Fit and apply per-view exposure gains before selection (off by default).
+    #[arg(long)]
+    exposure: bool,
     /// Views to leave out, by name, comma-separated.
     #[arg(long, value_delimiter = ',')]
     exclude: Vec<String>,
@@ -158,6 +169,12 @@ fn options(c: &Common) -> (PipelineOptions, StitchOptions) {
     let pipeline = PipelineOptions {
         n_patches: c.patches,
         overlap: c.overlap,
+        exposure: c.exposure,
+        sample: SampleOptions {
+            color_key: c.color_key,
+            edge_margin: c.edge_margin,
+            ..SampleOptions::default()
+        },
         ..PipelineOptions::default()
     };
     let mut stitch = StitchOptions {

@@ -48,6 +48,7 @@ pub fn bake_atlas(
             width: size,
             height: size,
             pixels,
+            valid: None,
         },
         covered,
     ))

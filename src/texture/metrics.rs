@@ -69,6 +69,7 @@ pub fn render_colors(
             width: camera.width,
             height: camera.height,
             pixels,
+            valid: None,
         },
         mask,
     )
@@ -102,6 +103,7 @@ mod tests {
             width: 2,
             height: 1,
             pixels: vec![[v; 3], [0.0; 3]],
+            valid: None,
         };
         // One masked pixel, every channel off by 0.1: MSE 0.01, PSNR 20 dB.
         let p = psnr(&img(0.6), &img(0.5), &[true, false]).expect("non-empty mask");

@@ -6,12 +6,13 @@
 //! mesh into uniform overlapping patches without symmetry ([`crate::segment`]), chooses views per
 //! patch by mean viewing angle ([`selection`]) and blends the selected textures by a screened
 //! Poisson equation with least-angle face gradients ([`stitch`]). [`pipeline`] chains the
-//! stages; [`cameras`] reads calibrations, [`synthetic`] makes views with a known texture,
+//! stages, after per-view exposure compensation ([`exposure`]); [`cameras`] reads calibrations, [`synthetic`] makes views with a known texture,
 //! [`metrics`] scores results and [`atlas`] bakes per-vertex colours into a UV texture image.
 
 pub mod atlas;
 pub mod cameras;
 pub mod error;
+pub mod exposure;
 pub mod metrics;
 pub mod pipeline;
 pub mod selection;

@@ -4,6 +4,7 @@
 //! methods of [`super::stitch`] then run on the result. Each stage is timed.
 
 use super::error::TextureError;
+use super::exposure::compensate_exposure;
 use super::selection::{select_views, Selection};
 use super::stitch::{stitch, Method, StitchInputs, StitchOptions, Stitched};
 use super::views::{sample_views, SampleOptions, ViewImage, ViewSamples};
@@ -24,6 +25,8 @@ pub struct PipelineOptions {
     pub overlap: f64,
     /// Random seed of the segmentation.
     pub seed: u64,
+    /// Fit and apply per-view exposure gains after sampling ([`super::exposure`]).
+    pub exposure: bool,
 }
 
 impl Default for PipelineOptions {
@@ -33,6 +36,7 @@ impl Default for PipelineOptions {
             n_patches: 100,
             overlap: 0.5,
             seed: 0,
+            exposure: false,
         }
     }
 }
@@ -40,8 +44,12 @@ impl Default for PipelineOptions {
 /// Everything the methods need, computed once for a mesh and its views.
 #[derive(Debug, Clone)]
 pub struct Prepared {
-    /// Per-view samples.
+    /// Per-view samples (colours after exposure compensation when it is on).
     pub samples: Vec<ViewSamples>,
+    /// Per-view RGB gains applied to the samples (all one without exposure compensation).
+    pub gains: Vec<[f32; 3]>,
+    /// The colour key of the sampling options ([`SampleOptions::color_key`]).
+    pub color_key: Option<f32>,
     /// The segmentation (grown patches in `grown.members`, core labels in `sampling.labels`).
     pub segmentation: Segmentation,
     /// View order of every grown patch.
@@ -68,9 +76,14 @@ pub fn prepare(
         return Err(TextureError::Invalid("no views to stitch".into()));
     }
     let mut timings = Timings::new();
-    let samples = timings.time("sampling", || {
+    let mut samples = timings.time("sampling", || {
         sample_views(mesh, cameras, images, &opts.sample)
     })?;
+    let gains = if opts.exposure {
+        timings.time("exposure", || compensate_exposure(&mut samples))
+    } else {
+        vec![[1.0; 3]; samples.len()]
+    };
     let identity: Vec<u32> = (0..mesh.n_vertices() as u32).collect();
     let seg_opts = SegmentOptions {
         n_patches: opts.n_patches,
@@ -87,6 +100,8 @@ pub fn prepare(
     let poisson = timings.time("operators", || ScreenedPoisson::new(mesh));
     Ok(Prepared {
         samples,
+        gains,
+        color_key: opts.sample.color_key,
         segmentation,
         selection,
         poisson,
@@ -126,8 +141,11 @@ pub struct HeldOutScore {
 impl Prepared {
     /// Leave-one-view-out evaluation: for each view `h` of `held_out`, stitches with every
     /// method of `methods` from the other views only (their samples, a new per-patch
-    /// selection, the same patches), renders the result into `cameras[h]` and scores it
-    /// against `images[h]` inside the mesh silhouette ([`super::metrics::psnr`]). `self` must
+    /// selection, the same patches; exposure gains refitted without the held-out view when
+    /// they were fitted), renders the result into `cameras[h]` and scores it
+    /// against `images[h]` inside the mesh silhouette and the photo's valid pixels
+    /// ([`ViewImage::is_valid`] with the colour key of the sampling options given to
+    /// [`prepare`]) ([`super::metrics::psnr`]). `self` must
     /// come from [`prepare`] on `mesh`, `cameras`, `images`. Views out of range are skipped.
     /// Cost: per held-out view, one selection and the methods' stitches and a render.
     pub fn leave_one_out(
@@ -144,13 +162,17 @@ impl Prepared {
             .iter()
             .filter(|&&h| h < self.samples.len() && h < images.len())
         {
-            let rest: Vec<ViewSamples> = self
+            let mut rest: Vec<ViewSamples> = self
                 .samples
                 .iter()
+                .zip(&self.gains)
                 .enumerate()
                 .filter(|(k, _)| *k != h)
-                .map(|(_, s)| s.clone())
+                .map(|(_, (s, g))| uncompensated(s, g))
                 .collect();
+            if self.gains.iter().any(|g| *g != [1.0; 3]) {
+                compensate_exposure(&mut rest);
+            }
             let selection = select_views(&rest, &self.segmentation.grown.members);
             let inputs = StitchInputs {
                 mesh,
@@ -161,8 +183,11 @@ impl Prepared {
             };
             for &method in methods {
                 let result = stitch(&inputs, method, opts);
-                let (render, mask) =
+                let (render, mut mask) =
                     super::metrics::render_colors(mesh, &cameras[h], &result.colors, [0.0; 3]);
+                for (m, v) in mask.iter_mut().zip(images[h].valid_mask(self.color_key)) {
+                    *m &= v;
+                }
                 let psnr = super::metrics::psnr(&render, &images[h], &mask).unwrap_or(f64::NAN);
                 out.push(HeldOutScore {
                     view: h,
@@ -173,4 +198,15 @@ impl Prepared {
         }
         out
     }
+}
+
+/// `samples` with the gains `gains` divided out again.
+fn uncompensated(samples: &ViewSamples, gains: &[f32; 3]) -> ViewSamples {
+    let mut out = samples.clone();
+    for (c, &o) in out.colors.iter_mut().zip(&out.observed) {
+        if o {
+            *c = [0, 1, 2].map(|d| c[d] / gains[d]);
+        }
+    }
+    out
 }

@@ -213,6 +213,7 @@ pub fn render_view(
         width: camera.width,
         height: camera.height,
         pixels,
+        valid: None,
     })
 }
 

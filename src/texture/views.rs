@@ -27,6 +27,9 @@ pub struct ViewImage {
     pub height: u32,
     /// `width * height` pixels, row-major, RGB in 0..=1 (the file's values, no gamma change).
     pub pixels: Vec<[f32; 3]>,
+    /// Per pixel (`width * height`, row-major), whether it shows the object: false where the
+    /// file's alpha channel is below one half. `None` (images without alpha): every pixel.
+    pub valid: Option<Vec<bool>>,
 }
 
 impl ViewImage {
@@ -39,7 +42,37 @@ impl ViewImage {
                 .pixels()
                 .map(|p| p.0.map(|c| c as f32 / 255.0))
                 .collect(),
+            valid: None,
         }
+    }
+
+    /// Converts an 8-bit image with alpha; pixels with alpha below 128 are invalid
+    /// ([`ViewImage::valid`]). Cost: O(pixels).
+    pub fn from_rgba8(image: &image::RgbaImage) -> ViewImage {
+        ViewImage {
+            width: image.width(),
+            height: image.height(),
+            pixels: image
+                .pixels()
+                .map(|p| [p.0[0], p.0[1], p.0[2]].map(|c| c as f32 / 255.0))
+                .collect(),
+            valid: Some(image.pixels().map(|p| p.0[3] >= 128).collect()),
+        }
+    }
+
+    /// Whether pixel `index` (row-major) shows the object: valid in [`ViewImage::valid`] and,
+    /// when `color_key` is `Some(t)`, some channel above `t` (a dark backdrop keyed out).
+    /// Cost: O(1).
+    pub fn is_valid(&self, index: usize, color_key: Option<f32>) -> bool {
+        let alpha = self.valid.as_ref().map_or(true, |v| v[index]);
+        alpha && color_key.map_or(true, |t| self.pixels[index].iter().any(|&c| c > t))
+    }
+
+    /// The pixels (row-major) that show the object ([`ViewImage::is_valid`]). Cost: O(pixels).
+    pub fn valid_mask(&self, color_key: Option<f32>) -> Vec<bool> {
+        (0..self.pixels.len())
+            .map(|i| self.is_valid(i, color_key))
+            .collect()
     }
 
     /// The image as 8 bits per channel (values clamped to 0..=1). Cost: O(pixels).
@@ -76,7 +109,11 @@ impl ViewImage {
                 ),
             ));
         }
-        Ok(ViewImage::from_rgb8(&img.to_rgb8()))
+        if img.color().has_alpha() {
+            Ok(ViewImage::from_rgba8(&img.to_rgba8()))
+        } else {
+            Ok(ViewImage::from_rgb8(&img.to_rgb8()))
+        }
     }
 
     /// Bilinear interpolation at pixel coordinates (`u`, `v`) (pixel centres at integers),
@@ -101,17 +138,34 @@ impl ViewImage {
 pub struct SampleOptions {
     /// Depth-test tolerance as a fraction of the mesh diagonal (default 0.005).
     pub depth_tolerance: f64,
-    /// Vertices within this many pixels of a silhouette or depth discontinuity are left
-    /// unobserved (their samples mix in the background or the occluder); 0 (default) disables
-    /// the check.
-    pub edge_margin: u32,
+    /// Vertices within this fraction of the larger image side of a silhouette or depth
+    /// discontinuity of the mesh, or of an invalid pixel ([`ViewImage::is_valid`]), are left
+    /// unobserved: their samples mix in the background or the occluder. The margin in pixels is
+    /// rounded up; 0 (default) checks only the pixels of the bilinear footprint.
+    pub edge_margin: f64,
+    /// Colour key of a dark backdrop: pixels whose channels are all at most this value are
+    /// invalid ([`ViewImage::is_valid`]); `None` (default): only the alpha channel counts.
+    pub color_key: Option<f32>,
 }
 
 impl Default for SampleOptions {
     fn default() -> Self {
         SampleOptions {
             depth_tolerance: 0.005,
-            edge_margin: 0,
+            edge_margin: 0.0,
+            color_key: None,
+        }
+    }
+}
+
+impl SampleOptions {
+    /// The edge margin in pixels for an image of `width` × `height`.
+    pub fn margin_pixels(&self, width: u32, height: u32) -> u32 {
+        let m = (self.edge_margin.max(0.0) * width.max(height) as f64).ceil();
+        if m.is_finite() {
+            m.min(64.0) as u32
+        } else {
+            0
         }
     }
 }
@@ -155,6 +209,7 @@ pub fn sample_view(
     };
     let (w, h) = (camera.width as f64, camera.height as f64);
     let sign = outward_sign(mesh);
+    let margin = opts.margin_pixels(camera.width, camera.height);
     for (i, (p, nrm)) in mesh
         .positions()
         .iter()
@@ -177,9 +232,10 @@ pub fn sample_view(
         if z > buffer.depth[buffer.index(pu as u32, pv as u32)] as f64 + tolerance {
             continue;
         }
-        if opts.edge_margin > 0
-            && near_discontinuity(&buffer, pu, pv, z, tolerance, opts.edge_margin)
-        {
+        if margin > 0 && near_discontinuity(&buffer, pu, pv, z, tolerance, margin) {
+            continue;
+        }
+        if !footprint_valid(image, u, v, margin, opts.color_key) {
             continue;
         }
         out.observed[i] = true;
@@ -230,6 +286,26 @@ fn near_discontinuity(
         }
     }
     false
+}
+
+/// Whether every pixel of the bilinear footprint of (`u`, `v`) (in the image), widened by
+/// `margin` pixels, is valid ([`ViewImage::is_valid`]).
+fn footprint_valid(image: &ViewImage, u: f64, v: f64, margin: u32, key: Option<f32>) -> bool {
+    if image.valid.is_none() && key.is_none() {
+        return true;
+    }
+    let (w, h) = (image.width as i64, image.height as i64);
+    let m = margin as i64;
+    let (i0, j0) = (u.floor() as i64 - m, v.floor() as i64 - m);
+    let (i1, j1) = (u.floor() as i64 + 1 + m, v.floor() as i64 + 1 + m);
+    for j in j0.max(0)..=j1.min(h - 1) {
+        for i in i0.max(0)..=i1.min(w - 1) {
+            if !image.is_valid((j * w + i) as usize, key) {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 /// Samples every view in parallel (rayon); `cameras[k]` goes with `images[k]`.
