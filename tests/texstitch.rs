@@ -8,7 +8,7 @@ use meshpatch::mesh::io::{read_mesh, write_ply};
 use meshpatch::mesh::Attributes;
 use meshpatch::texture::metrics::{mean_color_error, seam_energy};
 use meshpatch::texture::synthetic::{synthetic_scene, SurfaceTexture};
-use meshpatch::texture::{prepare, Method, PipelineOptions, StitchOptions, ViewImage};
+use meshpatch::texture::{prepare, read_views, Method, PipelineOptions, StitchOptions, ViewImage};
 use std::path::Path;
 use std::process::Command;
 
@@ -54,6 +54,61 @@ fn spot_patch_poisson_beats_the_vertex_baselines() {
     assert!(
         solves.iter().all(|s| s.converged && s.iterations > 0),
         "{solves:?}"
+    );
+}
+
+/// Real photos (issue 5 gate): Middlebury temple, 16 views, visual-hull mesh. Leave one view
+/// out for views 1, 5, 9, 13, stitch from the other 15, render into the held-out camera and
+/// score PSNR inside the mesh silhouette and the photo's foreground (dark backdrop keyed out at
+/// 0.1); patch-poisson must not be worse than best-vertex on average. Release builds only (the
+/// 72k-vertex segmentation takes minutes unoptimised).
+#[test]
+fn temple_leave_one_out_patch_poisson_not_worse_than_best_vertex() {
+    if cfg!(debug_assertions) {
+        eprintln!("skipping the temple gate in a debug build (run cargo test --release)");
+        return;
+    }
+    let Some(dir) = common::shared("middlebury/templeSparseRing") else {
+        return;
+    };
+    let mesh = read_mesh(&dir.join("templeSR_visualhull.ply"))
+        .expect("hull reads")
+        .mesh;
+    let views = read_views(&dir.join("templeSR_par.txt")).expect("cameras read");
+    assert_eq!(views.len(), 16);
+    let images: Vec<ViewImage> = views
+        .iter()
+        .map(|v| ViewImage::load(v).expect("image reads"))
+        .collect();
+    let cameras: Vec<_> = views.iter().map(|v| v.camera).collect();
+    let mut opts = PipelineOptions::default();
+    opts.sample.color_key = Some(0.1);
+    let prepared = prepare(&mesh, &cameras, &images, &opts, &|_| {}).expect("pipeline runs");
+    let held = [0, 4, 8, 12];
+    let methods = [Method::BestVertex, Method::PatchPoisson];
+    let scores = prepared.leave_one_out(
+        &mesh,
+        &cameras,
+        &images,
+        &held,
+        &methods,
+        &StitchOptions::default(),
+    );
+    assert_eq!(scores.len(), 8);
+    let mean = |m: Method| {
+        let p: Vec<f64> = scores
+            .iter()
+            .filter(|s| s.method == m)
+            .map(|s| s.psnr)
+            .collect();
+        assert!(p.iter().all(|x| x.is_finite() && *x > 10.0), "{p:?}");
+        p.iter().sum::<f64>() / p.len() as f64
+    };
+    let (best, pp) = (mean(Method::BestVertex), mean(Method::PatchPoisson));
+    eprintln!("temple leave-one-out PSNR: best-vertex {best:.2} dB, patch-poisson {pp:.2} dB");
+    assert!(
+        pp >= best,
+        "patch-poisson {pp:.2} dB < best-vertex {best:.2} dB"
     );
 }
 

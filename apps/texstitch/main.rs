@@ -21,8 +21,8 @@ use meshpatch::texture::cameras::{check_in_front, encode_json};
 use meshpatch::texture::metrics::{mean_color_error, seam_energy};
 use meshpatch::texture::synthetic::{builtin_scene, synthetic_scene, SurfaceTexture};
 use meshpatch::texture::{
-    prepare, read_views, Method, PipelineOptions, Prepared, SampleOptions, StitchOptions,
-    ViewImage, ViewSpec,
+    prepare, read_views, GradientRule, Method, PipelineOptions, Prepared, SampleOptions,
+    StitchOptions, ViewImage, ViewSpec,
 };
 use meshpatch::timings::Timings;
 use rayon::prelude::*;
@@ -59,6 +59,9 @@ struct Common {
     /// Screening weight λ (relative to the mesh area).
     #[arg(long, default_value_t = 1e-6)]
     lambda: f64,
+    /// Face gradients of patch-poisson: mean (of the patch textures) or least-angle (paper).
+    #[arg(long, default_value = "mean", value_parser = parse_rule)]
+    gradients: GradientRule,
     /// CG relative-residual tolerance.
     #[arg(long, default_value_t = 1e-3)]
     tolerance: f64,
@@ -136,6 +139,11 @@ struct EvaluateArgs {
     common: Common,
 }
 
+fn parse_rule(s: &str) -> Result<GradientRule, String> {
+    GradientRule::from_name(s)
+        .ok_or_else(|| format!("unknown gradient rule '{s}', expected mean or least-angle"))
+}
+
 fn parse_method(s: &str) -> Result<Method, String> {
     Method::from_name(s).ok_or_else(|| {
         let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
@@ -179,6 +187,7 @@ fn options(c: &Common) -> (PipelineOptions, StitchOptions) {
     };
     let mut stitch = StitchOptions {
         lambda: c.lambda,
+        gradients: c.gradients,
         ..StitchOptions::default()
     };
     stitch.cg.tolerance = c.tolerance;

@@ -24,5 +24,5 @@ pub use cameras::{read_views, ViewSpec};
 pub use error::TextureError;
 pub use pipeline::{prepare, PipelineOptions, Prepared};
 pub use selection::{select_views, Selection};
-pub use stitch::{stitch, Method, StitchInputs, StitchOptions, Stitched};
+pub use stitch::{stitch, GradientRule, Method, StitchInputs, StitchOptions, Stitched};
 pub use views::{sample_view, sample_views, SampleOptions, ViewImage, ViewSamples};

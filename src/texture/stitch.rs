@@ -65,11 +65,42 @@ impl Method {
     }
 }
 
+/// How patch-poisson picks the target gradient of a face among the textures of the patches
+/// containing it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GradientRule {
+    /// The texture with the least mean corner viewing angle (the paper's rule).
+    LeastAngle,
+    /// The mean of the textures' gradients (default): the gradient counterpart of the coarse
+    /// texture's averaging in overlaps, robust to one misregistered or noisy view.
+    Mean,
+}
+
+impl GradientRule {
+    /// The command-line name (`least-angle`, `mean`).
+    pub fn name(self) -> &'static str {
+        match self {
+            GradientRule::LeastAngle => "least-angle",
+            GradientRule::Mean => "mean",
+        }
+    }
+
+    /// Parses a command-line name; `None` when unknown.
+    pub fn from_name(name: &str) -> Option<GradientRule> {
+        [GradientRule::LeastAngle, GradientRule::Mean]
+            .into_iter()
+            .find(|r| r.name() == name)
+    }
+}
+
 /// Parameters of the Poisson blend.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StitchOptions {
     /// Screening weight λ relative to the total mesh area (paper: 1e-6).
     pub lambda: f64,
+    /// Face gradient rule of patch-poisson (vertex-poisson always takes the least angle).
+    pub gradients: GradientRule,
     /// CG stopping rule for each channel.
     pub cg: CgOptions,
 }
@@ -78,6 +109,7 @@ impl Default for StitchOptions {
     fn default() -> Self {
         StitchOptions {
             lambda: 1e-6,
+            gradients: GradientRule::Mean,
             cg: CgOptions {
                 tolerance: 1e-3,
                 max_iterations: 2000,
@@ -133,7 +165,7 @@ pub fn stitch(inputs: &StitchInputs, method: Method, opts: &StitchOptions) -> St
         }
         Method::PatchPoisson => {
             let c = fill(patch_average(inputs));
-            let g = patch_gradients(inputs);
+            let g = patch_gradients(inputs, opts.gradients);
             let (f, r) = blend(inputs, &g, &c, opts);
             (f, Some(r))
         }
@@ -293,9 +325,10 @@ fn vertex_patches(n: usize, patches: &IndexSets) -> (Vec<u32>, Vec<u32>) {
 }
 
 /// patch-poisson: on each face, among the patches containing all three corners (else those
-/// containing any corner), the selected texture with the least mean corner angle; its gradient,
-/// or zero when no patch texture observes all three corners.
-fn patch_gradients(inputs: &StitchInputs) -> FaceField {
+/// containing any corner), the selected textures that observe all three corners; the gradient
+/// of the one with the least mean corner angle ([`GradientRule::LeastAngle`]) or the mean of
+/// their gradients ([`GradientRule::Mean`]); zero when no patch texture observes the face.
+fn patch_gradients(inputs: &StitchInputs, rule: GradientRule) -> FaceField {
     let basis = hat_gradients(inputs.mesh);
     let (offsets, ids) = vertex_patches(inputs.mesh.n_vertices(), inputs.patches);
     let of = |v: u32| &ids[offsets[v as usize] as usize..offsets[v as usize + 1] as usize];
@@ -320,27 +353,42 @@ fn patch_gradients(inputs: &StitchInputs) -> FaceField {
                 full
             };
             let mut best: Option<(f32, [[f32; 3]; 3])> = None;
+            let mut sum = [[0.0f64; 3]; 3];
+            let mut count = 0usize;
             for m in candidates {
-                let mut angle = 0.0;
-                let mut corner = [[0.0f32; 3]; 3];
-                let mut ok = true;
-                for (k, &v) in t.iter().enumerate() {
-                    match inputs.selection.source(m as usize, v, inputs.samples) {
-                        Some(s) => {
-                            let s = &inputs.samples[s as usize];
-                            angle += s.angles[v as usize];
-                            corner[k] = s.colors[v as usize];
-                        }
-                        None => ok = false,
-                    }
-                }
-                if ok && best.map_or(true, |(a, _)| angle < a) {
+                let Some((angle, corner)) = patch_corners(inputs, m as usize, t) else {
+                    continue;
+                };
+                if rule == GradientRule::Mean {
+                    let g = face_gradient(b, corner);
+                    (0..3).for_each(|ch| (0..3).for_each(|d| sum[ch][d] += g[ch][d]));
+                    count += 1;
+                } else if best.map_or(true, |(a, _)| angle < a) {
                     best = Some((angle, corner));
                 }
             }
-            best.map_or([[0.0; 3]; 3], |(_, c)| face_gradient(b, c))
+            match rule {
+                GradientRule::Mean if count > 0 => sum.map(|r| r.map(|x| x / count as f64)),
+                GradientRule::Mean => [[0.0; 3]; 3],
+                GradientRule::LeastAngle => {
+                    best.map_or([[0.0; 3]; 3], |(_, c)| face_gradient(b, c))
+                }
+            }
         })
         .collect()
+}
+
+/// Patch `m`'s texture on face `t`: the sum of the corner viewing angles and the corner
+/// colours, `None` when some corner is observed by no view.
+fn patch_corners(inputs: &StitchInputs, m: usize, t: &[u32; 3]) -> Option<(f32, [[f32; 3]; 3])> {
+    let mut angle = 0.0;
+    let mut corner = [[0.0f32; 3]; 3];
+    for (k, &v) in t.iter().enumerate() {
+        let s = &inputs.samples[inputs.selection.source(m, v, inputs.samples)? as usize];
+        angle += s.angles[v as usize];
+        corner[k] = s.colors[v as usize];
+    }
+    Some((angle, corner))
 }
 
 /// Solves the screened Poisson blend of the three channels in parallel, warm-started from `c`.
@@ -376,4 +424,63 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
         a[2] * b[0] - a[0] * b[2],
         a[0] * b[1] - a[1] * b[0],
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::texture::selection::select_views;
+
+    #[test]
+    fn face_gradient_rules_on_two_overlapping_patches() {
+        // Face 0 = (0, 1, 2) on the unit right triangle. View 0's red is x there (∇ = (1, 0, 0)),
+        // view 1's red is y (∇ = (0, 1, 0)). Patch 0 = {0, 1, 2, 3} prefers view 1 (mean angle
+        // 0.2 < 0.45), patch 1 = {0, 1, 2} view 0 (0.1 < 0.2).
+        let mesh = TriMesh::new(
+            vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [1.0, 1.0, 0.0],
+            ],
+            vec![[0, 1, 2], [1, 3, 2]],
+        )
+        .expect("valid mesh");
+        let red = |r: [f32; 4]| r.iter().map(|&x| [x, 0.0, 0.0]).collect::<Vec<_>>();
+        let samples = vec![
+            ViewSamples {
+                colors: red([0.0, 1.0, 0.0, 1.0]),
+                angles: vec![0.1, 0.1, 0.1, 1.5],
+                observed: vec![true; 4],
+            },
+            ViewSamples {
+                colors: red([0.0, 0.0, 1.0, 1.0]),
+                angles: vec![0.2; 4],
+                observed: vec![true; 4],
+            },
+        ];
+        let patches = IndexSets::from_pairs(
+            2,
+            vec![(0, 0), (0, 1), (0, 2), (0, 3), (1, 0), (1, 1), (1, 2)],
+        );
+        let selection = select_views(&samples, &patches);
+        assert_eq!(selection.order(0), &[1, 0]);
+        assert_eq!(selection.order(1), &[0, 1]);
+        let poisson = ScreenedPoisson::new(&mesh);
+        let inputs = StitchInputs {
+            mesh: &mesh,
+            samples: &samples,
+            patches: &patches,
+            selection: &selection,
+            poisson: &poisson,
+        };
+        let close = |a: [f64; 3], b: [f64; 3]| (0..3).all(|d| (a[d] - b[d]).abs() < 1e-12);
+        let least = patch_gradients(&inputs, GradientRule::LeastAngle);
+        assert!(close(least[0][0], [1.0, 0.0, 0.0]), "{:?}", least[0]);
+        let mean = patch_gradients(&inputs, GradientRule::Mean);
+        assert!(close(mean[0][0], [0.5, 0.5, 0.0]), "{:?}", mean[0]);
+        assert!(close(mean[0][1], [0.0; 3]));
+        // Face 1 = (1, 3, 2) lies only in patch 0 (view 1): red y, both rules agree.
+        assert!(close(least[1][0], [0.0, 1.0, 0.0]) && close(mean[1][0], [0.0, 1.0, 0.0]));
+    }
 }
