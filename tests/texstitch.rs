@@ -204,3 +204,60 @@ fn bad_inputs_give_clear_errors_and_no_output() {
     );
     assert!(dir.path().join("out/report.json").is_file());
 }
+
+/// mvs-texturing `.cam` folder written by hand: a landscape 8×6 image with square pixels and a
+/// portrait 6×8 one with pixel aspect 1.25; K, R, t must follow MVE's `fill_calibration`
+/// (f normalised by the larger side, principal point by width/height, −½ to pixel centres).
+#[test]
+fn cam_folder_gives_mve_intrinsics_and_extrinsics_exactly() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    image::RgbImage::new(8, 6)
+        .save(d.join("a.png"))
+        .expect("writes");
+    image::RgbImage::new(6, 8)
+        .save(d.join("b.png"))
+        .expect("writes");
+    std::fs::write(
+        d.join("a.cam"),
+        "0.1 -0.2 3 0 -1 0 1 0 0 0 0 1\n0.75 0 0 1 0.5 0.25\n",
+    )
+    .expect("writes");
+    std::fs::write(
+        d.join("b.cam"),
+        "1 2 4 1 0 0 0 0 -1 0 1 0\n0.5 0 0 1.25 0.5 0.5\n",
+    )
+    .expect("writes");
+    let views = read_views(d).expect("the .cam folder reads");
+    assert_eq!(views.len(), 2);
+    let (a, b) = (&views[0].camera, &views[1].camera);
+    assert_eq!(views[0].name, "a.png");
+    // Landscape, paspect 1: fx = fy = 0.75·8 = 6; cx = 0.5·8 − 0.5, cy = 0.25·6 − 0.5.
+    assert_eq!((a.fx, a.fy, a.skew, a.cx, a.cy), (6.0, 6.0, 0.0, 3.5, 1.0));
+    assert_eq!((a.width, a.height), (8, 6));
+    assert_eq!(
+        a.rotation,
+        [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]
+    );
+    assert_eq!(a.translation, [0.1, -0.2, 3.0]);
+    // Portrait (6/8·1.25 < 1): fy = 0.5·8 = 4, fx = 4 / 1.25 = 3.2; cx = 2.5, cy = 3.5.
+    assert_eq!((b.fx, b.fy, b.cx, b.cy), (3.2, 4.0, 2.5, 3.5));
+    assert_eq!(
+        b.rotation,
+        [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]]
+    );
+    assert_eq!(b.translation, [1.0, 2.0, 4.0]);
+    // A world point 3 units in front of camera a on its axis lands on the principal point.
+    let (u, v, z) = a.project([0.2, 0.1, 0.0]).expect("in front");
+    assert!((u - 3.5).abs() < 1e-12 && (v - 1.0).abs() < 1e-12 && (z - 3.0).abs() < 1e-12);
+    // Non-zero distortion is refused, naming the view and the field.
+    std::fs::write(
+        d.join("b.cam"),
+        "1 2 4 1 0 0 0 0 -1 0 1 0\n0.5 0.1 0 1.25 0.5 0.5\n",
+    )
+    .expect("writes");
+    let e = read_views(d)
+        .expect_err("distortion is refused")
+        .to_string();
+    assert!(e.contains("b.png") && e.contains("d0 d1"), "{e}");
+}

@@ -6,12 +6,16 @@
 //!
 //! - Middlebury (`templeSR_par.txt`): first line the number of views, then one line per view
 //!   `name k11..k33 r11..r33 t1 t2 t3`; images beside the file, their size read from them.
-//! - mvs-texturing / MVE `.cam` (a folder of images, each `NAME.png|jpg` with `NAME.cam`):
-//!   line 1 `tx ty tz R00 R01 .. R22`, line 2 `f d0 d1 paspect ppx ppy`, with `f` normalised
-//!   by the larger image side and the principal point by width and height (MVE's convention:
-//!   `fx = f·max(w, h)`, `fy = fx·paspect`, `cx = ppx·w − ½`, `cy = ppy·h − ½`, the −½ moving
-//!   MVE's pixel-corner origin to our pixel centres). Radial distortion `d0, d1` is ignored:
-//!   images must be undistorted, as mvs-texturing also assumes.
+//! - mvs-texturing / MVE `.cam` (a folder of images, each `NAME.png|jpg|exr` with `NAME.cam`):
+//!   line 1 `tx ty tz R00 R01 .. R22` (the world-to-camera transform, R row-major), line 2
+//!   `f d0 d1 paspect ppx ppy`, with `f` normalised by the larger image side and the principal
+//!   point by width and height. We follow MVE's `CameraInfo::fill_calibration`, which
+//!   mvs-texturing uses: with aspect = (w / h)·paspect, a landscape view (aspect ≥ 1) has
+//!   `fx = f·w`, `fy = f·w·paspect`, a portrait one `fx = f·h / paspect`, `fy = f·h` (so for
+//!   square pixels `fx = fy = f·max(w, h)`), and `cx = ppx·w − ½`, `cy = ppy·h − ½`, the −½
+//!   moving MVE's pixel-corner origin (mvs-texturing subtracts ½ after projecting) to our pixel
+//!   centres. Non-zero distortion `d0, d1` is an error: mvs-texturing undistorts such images
+//!   first, we do not, so give undistorted images with zero coefficients.
 //! - JSON (`*.json`): a list of objects
 //!   `{"name": "v0", "image": "v0.png", "width": 640, "height": 480,
 //!     "K": [[fx, s, cx], [0, fy, cy], [0, 0, 1]], "R": [[..], [..], [..]], "t": [tx, ty, tz]}`,
@@ -253,12 +257,17 @@ fn read_cam_file(cam: &Path, image: &Path) -> Result<ViewSpec, TextureError> {
             format!("must be positive, got {paspect}"),
         ));
     }
-    let fx = f * w.max(h) as f64;
-    let k = [
-        [fx, 0.0, ppx * w as f64 - 0.5],
-        [0.0, fx * paspect, ppy * h as f64 - 0.5],
-        [0.0, 0.0, 1.0],
-    ];
+    if int[1] != 0.0 || int[2] != 0.0 {
+        return Err(TextureError::view(
+            &name,
+            "d0 d1",
+            format!(
+                "radial distortion ({}, {}) is not supported: undistort the image and give zero coefficients",
+                int[1], int[2]
+            ),
+        ));
+    }
+    let k = cam_intrinsics(f, paspect, ppx, ppy, w, h);
     let camera = Camera::from_krt(k, mat3(&ext[3..12]), [ext[0], ext[1], ext[2]], w, h)
         .map_err(|e| TextureError::view(&name, "f", e.to_string()))?;
     Ok(ViewSpec {
@@ -266,6 +275,22 @@ fn read_cam_file(cam: &Path, image: &Path) -> Result<ViewSpec, TextureError> {
         image_path: image.to_path_buf(),
         camera,
     })
+}
+
+/// The intrinsic matrix of an MVE `.cam` line `f _ _ paspect ppx ppy` for a `w` × `h` image
+/// (module doc: MVE's `fill_calibration`, principal point moved to pixel centres).
+pub fn cam_intrinsics(f: f64, paspect: f64, ppx: f64, ppy: f64, w: u32, h: u32) -> [[f64; 3]; 3] {
+    let (w, h) = (w as f64, h as f64);
+    let (fx, fy) = if w / h * paspect < 1.0 {
+        (f * h / paspect, f * h)
+    } else {
+        (f * w, f * w * paspect)
+    };
+    [
+        [fx, 0.0, ppx * w - 0.5],
+        [0.0, fy, ppy * h - 0.5],
+        [0.0, 0.0, 1.0],
+    ]
 }
 
 /// Reads a JSON camera list (module doc). Errors: JSON syntax or schema errors with the line,
