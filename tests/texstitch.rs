@@ -261,3 +261,53 @@ fn cam_folder_gives_mve_intrinsics_and_extrinsics_exactly() {
         .to_string();
     assert!(e.contains("b.png") && e.contains("d0 d1"), "{e}");
 }
+
+/// `--atlas-format exr`: a mesh with UVs gets a float atlas that decodes back with the stitched
+/// colour where the camera sees the mesh, and the MTL points at it.
+#[test]
+fn exr_atlas_is_written_and_reads_back() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    fixture(d);
+    let mesh = meshpatch::shapes::icosphere(2, 1.0);
+    // Planar UVs from x, y: every face gets a non-degenerate UV triangle except at the rim.
+    let corner_uvs: Vec<[f64; 2]> = mesh
+        .triangles()
+        .iter()
+        .flatten()
+        .map(|&v| {
+            let p = mesh.positions()[v as usize];
+            [0.5 + 0.45 * p[0], 0.5 + 0.45 * p[1]]
+        })
+        .collect();
+    let attrs = Attributes {
+        corner_uvs: Some(corner_uvs),
+        ..Attributes::default()
+    };
+    meshpatch::mesh::io::write_obj(&d.join("mesh.obj"), &mesh, &attrs).expect("writes");
+    std::fs::write(d.join("c.json"), json_camera("a.png", 64, ID, "[0, 0, 4]")).expect("writes");
+    let run = Command::new(env!("CARGO_BIN_EXE_texstitch"))
+        .args(["-M", "10", "--atlas-format", "exr"])
+        .arg(d.join("mesh.obj"))
+        .arg(d.join("c.json"))
+        .arg("-o")
+        .arg(d.join("out"))
+        .output()
+        .expect("runs");
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let mtl = std::fs::read_to_string(d.join("out/texture.mtl")).expect("mtl");
+    assert!(mtl.contains("map_Kd texture_atlas.exr"), "{mtl}");
+    assert!(!d.join("out/texture_atlas.png").exists());
+    let atlas = ViewImage::read(&d.join("out/texture_atlas.exr")).expect("EXR decodes");
+    assert_eq!((atlas.width, atlas.height), (1024, 1024));
+    // The atlas centre is (x, y) = (0, 0) on the sphere: the vertex at z = −1 facing the
+    // camera, seen with the image colour (200, 100, 50)/255 — or z = +1 behind, filled with the
+    // mean observed colour, which is that colour too (a uniform image).
+    let c = atlas.pixels[512 * 1024 + 512];
+    let want = [200.0 / 255.0, 100.0 / 255.0, 50.0 / 255.0];
+    assert!((0..3).all(|k| (c[k] - want[k]).abs() < 0.02), "{c:?}");
+}

@@ -98,6 +98,9 @@ struct StitchArgs {
     /// Stitching method.
     #[arg(long, default_value = "patch-poisson", value_parser = parse_method)]
     method: Method,
+    /// Texture atlas format when the mesh has UVs: png (8-bit) or exr (32-bit float).
+    #[arg(long, default_value = "png", value_parser = ["png", "exr"])]
+    atlas_format: String,
     /// Render the result into this view's camera as OUTDIR/render_NAME.png (repeatable).
     #[arg(long)]
     render_view: Vec<String>,
@@ -302,6 +305,7 @@ fn stitch_files(args: StitchArgs) -> Result<()> {
             prepared: &prepared,
             result: &result,
             render_views: &args.render_view,
+            atlas_exr: args.atlas_format == "exr",
         })
     })?;
     let (files, psnrs) = files;

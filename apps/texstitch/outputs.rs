@@ -1,6 +1,6 @@
 //! The files `texstitch` writes, encoded in memory so that nothing is written before every
 //! stage has succeeded: `texture.ply`, previews, renders into chosen views, the OBJ + MTL +
-//! atlas PNG when the mesh has UVs, and `report.json`.
+//! atlas (PNG, or EXR with `--atlas-format exr`) when the mesh has UVs, and `report.json`.
 
 use anyhow::{Context as _, Result};
 use meshpatch::mesh::io::{encode_obj, encode_ply};
@@ -21,6 +21,8 @@ pub struct Context<'a> {
     pub prepared: &'a Prepared,
     pub result: &'a Stitched,
     pub render_views: &'a [String],
+    /// Atlas image format: `png` (8-bit) or `exr` (32-bit float).
+    pub atlas_exr: bool,
 }
 
 /// PNG encoding of `image`.
@@ -84,10 +86,17 @@ pub fn collect(c: &Context) -> Result<(Vec<(String, Vec<u8>)>, Vec<(String, f64)
     };
     if let Some(uvs) = corner_uvs {
         let (atlas, _) = bake_atlas(mesh, &uvs, colors, 1024, 8)?;
-        files.push((
-            "texture_atlas.png".to_string(),
-            png_bytes(&atlas.to_rgb8())?,
-        ));
+        let atlas_name = if c.atlas_exr {
+            "texture_atlas.exr"
+        } else {
+            "texture_atlas.png"
+        };
+        let bytes = if c.atlas_exr {
+            atlas.encode_exr().context("cannot encode EXR")?
+        } else {
+            png_bytes(&atlas.to_rgb8())?
+        };
+        files.push((atlas_name.to_string(), bytes));
         let obj_attrs = Attributes {
             corner_uvs: Some(uvs),
             ..Attributes::default()
@@ -95,8 +104,8 @@ pub fn collect(c: &Context) -> Result<(Vec<(String, Vec<u8>)>, Vec<(String, f64)
         let obj = encode_obj(mesh, &obj_attrs)?;
         let obj = format!("mtllib texture.mtl\nusemtl stitched\n{obj}");
         files.push(("texture.obj".to_string(), obj.into_bytes()));
-        let mtl = "# written by texstitch\nnewmtl stitched\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd texture_atlas.png\n";
-        files.push(("texture.mtl".to_string(), mtl.as_bytes().to_vec()));
+        let mtl = format!("# written by texstitch\nnewmtl stitched\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd {atlas_name}\n");
+        files.push(("texture.mtl".to_string(), mtl.into_bytes()));
     }
     Ok((files, psnrs))
 }

@@ -25,7 +25,8 @@ pub struct ViewImage {
     pub width: u32,
     /// Height in pixels.
     pub height: u32,
-    /// `width * height` pixels, row-major, RGB in 0..=1 (the file's values, no gamma change).
+    /// `width * height` pixels, row-major, RGB in 0..=1 for 8-bit files (the file's values, no
+    /// gamma change); float files (OpenEXR) keep their values.
     pub pixels: Vec<[f32; 3]>,
     /// Per pixel (`width * height`, row-major), whether it shows the object: false where the
     /// file's alpha channel is below one half. `None` (images without alpha): every pixel.
@@ -84,12 +85,12 @@ impl ViewImage {
         out
     }
 
-    /// Reads the image of `view` (PNG or JPEG) and checks its size against the camera's.
-    /// Errors: [`TextureError::Image`] for a missing or undecodable file,
-    /// [`TextureError::View`] (field `size`) for a size other than the camera's.
+    /// Reads the image of `view` (PNG, JPEG or OpenEXR; [`ViewImage::read`]) and checks its
+    /// size against the camera's. Errors: [`TextureError::Image`] for a missing or undecodable
+    /// file, [`TextureError::View`] (field `size`) for a size other than the camera's.
     /// Cost: O(pixels).
     pub fn load(view: &ViewSpec) -> Result<ViewImage, TextureError> {
-        let img = image::open(&view.image_path).map_err(|e| TextureError::Image {
+        let img = ViewImage::read(&view.image_path).map_err(|e| TextureError::Image {
             view: view.name.clone(),
             path: view.image_path.clone(),
             message: if view.image_path.is_file() {
@@ -98,7 +99,7 @@ impl ViewImage {
                 "missing image".into()
             },
         })?;
-        let (w, h) = (img.width(), img.height());
+        let (w, h) = (img.width, img.height);
         if (w, h) != (view.camera.width, view.camera.height) {
             return Err(TextureError::view(
                 &view.name,
@@ -109,11 +110,50 @@ impl ViewImage {
                 ),
             ));
         }
-        if img.color().has_alpha() {
-            Ok(ViewImage::from_rgba8(&img.to_rgba8()))
-        } else {
-            Ok(ViewImage::from_rgb8(&img.to_rgb8()))
-        }
+        Ok(img)
+    }
+
+    /// Decodes the image file at `path`: 8-bit images scaled to 0..=1, 16-bit and float images
+    /// (OpenEXR) as floats (EXR values as stored, linear, possibly above 1); an alpha channel
+    /// gives [`ViewImage::valid`] (alpha ≥ ½). Errors: the decoder's. Cost: O(pixels).
+    pub fn read(path: &std::path::Path) -> Result<ViewImage, image::ImageError> {
+        let img = image::open(path)?;
+        let eight_bit = matches!(
+            img.color(),
+            image::ColorType::L8
+                | image::ColorType::La8
+                | image::ColorType::Rgb8
+                | image::ColorType::Rgba8
+        );
+        Ok(match (eight_bit, img.color().has_alpha()) {
+            (true, true) => ViewImage::from_rgba8(&img.to_rgba8()),
+            (true, false) => ViewImage::from_rgb8(&img.to_rgb8()),
+            (false, alpha) => {
+                let f = img.to_rgba32f();
+                ViewImage {
+                    width: f.width(),
+                    height: f.height(),
+                    pixels: f.pixels().map(|p| [p.0[0], p.0[1], p.0[2]]).collect(),
+                    valid: alpha.then(|| f.pixels().map(|p| p.0[3] >= 0.5).collect()),
+                }
+            }
+        })
+    }
+
+    /// The image encoded as an OpenEXR file (32-bit float RGB, values unclamped), in memory.
+    /// Errors: the encoder's (e.g. an empty image). Cost: O(pixels).
+    pub fn encode_exr(&self) -> Result<Vec<u8>, image::ImageError> {
+        let data: Vec<f32> = self.pixels.iter().flatten().copied().collect();
+        let buffer =
+            image::Rgb32FImage::from_raw(self.width, self.height, data).ok_or_else(|| {
+                image::ImageError::Parameter(image::error::ParameterError::from_kind(
+                    image::error::ParameterErrorKind::DimensionMismatch,
+                ))
+            })?;
+        let mut bytes = std::io::Cursor::new(Vec::new());
+        image::DynamicImage::ImageRgb32F(buffer)
+            .write_to(&mut bytes, image::ImageFormat::OpenExr)?;
+        Ok(bytes.into_inner())
     }
 
     /// Bilinear interpolation at pixel coordinates (`u`, `v`) (pixel centres at integers),
@@ -339,4 +379,49 @@ pub fn sample_views(
         .zip(images.par_iter())
         .map(|(c, im)| sample_view(mesh, c, im, opts))
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::Camera;
+
+    #[test]
+    fn exr_round_trip_keeps_floats_and_loads_as_a_view() {
+        let image = ViewImage {
+            width: 3,
+            height: 2,
+            pixels: vec![
+                [0.0, 0.125, 1.0],
+                [0.3, 0.7, 0.123_456_7],
+                [1.5, 2.25, 0.001],
+                [0.5; 3],
+                [0.9, 0.1, 0.2],
+                [0.333_333_3, 0.666_666_7, 1e-6],
+            ],
+            valid: None,
+        };
+        let bytes = image.encode_exr().expect("encodes");
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("v.exr");
+        std::fs::write(&path, &bytes).expect("writes");
+        // Float values come back bit for bit, above 1 included.
+        assert_eq!(ViewImage::read(&path).expect("decodes"), image);
+        let k = [[4.0, 0.0, 1.0], [0.0, 4.0, 0.5], [0.0, 0.0, 1.0]];
+        let id = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let view = ViewSpec {
+            name: "v.exr".into(),
+            image_path: path,
+            camera: Camera::from_krt(k, id, [0.0, 0.0, 4.0], 3, 2).expect("valid camera"),
+        };
+        assert_eq!(ViewImage::load(&view).expect("loads"), image);
+        let wrong = ViewSpec {
+            camera: Camera::from_krt(k, id, [0.0, 0.0, 4.0], 4, 2).expect("valid camera"),
+            ..view
+        };
+        assert!(ViewImage::load(&wrong)
+            .expect_err("size mismatch")
+            .to_string()
+            .contains("size"));
+    }
 }
