@@ -310,7 +310,9 @@ fn stitch_files(args: StitchArgs) -> Result<()> {
     })?;
     let (files, psnrs) = files;
     for (name, p) in &psnrs {
-        eprintln!("texstitch: render into {name}: PSNR {p:.2} dB inside the silhouette");
+        eprintln!(
+            "texstitch: render into {name}: PSNR {p:.2} dB inside the silhouette (and valid pixels)"
+        );
     }
     let total: f64 = timings.stages().iter().map(|(_, s)| s).sum();
     timings.add("total", total);

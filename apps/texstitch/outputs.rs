@@ -61,7 +61,13 @@ pub fn collect(c: &Context) -> Result<(Vec<(String, Vec<u8>)>, Vec<(String, f64)
         let Some(k) = c.views.iter().position(|v| &v.name == name) else {
             continue;
         };
-        let (img, mask) = render_colors(mesh, &c.views[k].camera, colors, [0.0; 3]);
+        let (img, mut mask) = render_colors(mesh, &c.views[k].camera, colors, [0.0; 3]);
+        for (m, v) in mask
+            .iter_mut()
+            .zip(c.images[k].valid_mask(c.prepared.color_key))
+        {
+            *m &= v;
+        }
         if let Some(p) = psnr(&img, &c.images[k], &mask) {
             psnrs.push((name.clone(), p));
         }
@@ -123,7 +129,8 @@ pub fn report_json(
     let per_view: Vec<_> = kept
         .iter()
         .zip(&prepared.samples)
-        .map(|(&k, s)| json!({"name": views[k].name, "coverage": s.coverage()}))
+        .zip(&prepared.gains)
+        .map(|((&k, s), g)| json!({"name": views[k].name, "coverage": s.coverage(), "gain": g}))
         .collect();
     let sel = &prepared.selection;
     let chosen: Vec<_> = (0..sel.n_patches())
