@@ -8,7 +8,7 @@ use meshpatch::mesh::io::{read_mesh, write_ply};
 use meshpatch::mesh::Attributes;
 use meshpatch::texture::metrics::{mean_color_error, seam_energy};
 use meshpatch::texture::synthetic::{synthetic_scene, SurfaceTexture};
-use meshpatch::texture::{prepare, Method, PipelineOptions, StitchOptions, ViewImage};
+use meshpatch::texture::{prepare, read_views, Method, PipelineOptions, StitchOptions, ViewImage};
 use std::path::Path;
 use std::process::Command;
 
@@ -54,6 +54,61 @@ fn spot_patch_poisson_beats_the_vertex_baselines() {
     assert!(
         solves.iter().all(|s| s.converged && s.iterations > 0),
         "{solves:?}"
+    );
+}
+
+/// Real photos (issue 5 gate): Middlebury temple, 16 views, visual-hull mesh. Leave one view
+/// out for views 1, 5, 9, 13, stitch from the other 15, render into the held-out camera and
+/// score PSNR inside the mesh silhouette and the photo's foreground (dark backdrop keyed out at
+/// 0.1); patch-poisson must not be worse than best-vertex on average. Release builds only (the
+/// 72k-vertex segmentation takes minutes unoptimised).
+#[test]
+fn temple_leave_one_out_patch_poisson_not_worse_than_best_vertex() {
+    if cfg!(debug_assertions) {
+        eprintln!("skipping the temple gate in a debug build (run cargo test --release)");
+        return;
+    }
+    let Some(dir) = common::shared("middlebury/templeSparseRing") else {
+        return;
+    };
+    let mesh = read_mesh(&dir.join("templeSR_visualhull.ply"))
+        .expect("hull reads")
+        .mesh;
+    let views = read_views(&dir.join("templeSR_par.txt")).expect("cameras read");
+    assert_eq!(views.len(), 16);
+    let images: Vec<ViewImage> = views
+        .iter()
+        .map(|v| ViewImage::load(v).expect("image reads"))
+        .collect();
+    let cameras: Vec<_> = views.iter().map(|v| v.camera).collect();
+    let mut opts = PipelineOptions::default();
+    opts.sample.color_key = Some(0.1);
+    let prepared = prepare(&mesh, &cameras, &images, &opts, &|_| {}).expect("pipeline runs");
+    let held = [0, 4, 8, 12];
+    let methods = [Method::BestVertex, Method::PatchPoisson];
+    let scores = prepared.leave_one_out(
+        &mesh,
+        &cameras,
+        &images,
+        &held,
+        &methods,
+        &StitchOptions::default(),
+    );
+    assert_eq!(scores.len(), 8);
+    let mean = |m: Method| {
+        let p: Vec<f64> = scores
+            .iter()
+            .filter(|s| s.method == m)
+            .map(|s| s.psnr)
+            .collect();
+        assert!(p.iter().all(|x| x.is_finite() && *x > 10.0), "{p:?}");
+        p.iter().sum::<f64>() / p.len() as f64
+    };
+    let (best, pp) = (mean(Method::BestVertex), mean(Method::PatchPoisson));
+    eprintln!("temple leave-one-out PSNR: best-vertex {best:.2} dB, patch-poisson {pp:.2} dB");
+    assert!(
+        pp >= best,
+        "patch-poisson {pp:.2} dB < best-vertex {best:.2} dB"
     );
 }
 
@@ -148,4 +203,111 @@ fn bad_inputs_give_clear_errors_and_no_output() {
         colors[front]
     );
     assert!(dir.path().join("out/report.json").is_file());
+}
+
+/// mvs-texturing `.cam` folder written by hand: a landscape 8×6 image with square pixels and a
+/// portrait 6×8 one with pixel aspect 1.25; K, R, t must follow MVE's `fill_calibration`
+/// (f normalised by the larger side, principal point by width/height, −½ to pixel centres).
+#[test]
+fn cam_folder_gives_mve_intrinsics_and_extrinsics_exactly() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    image::RgbImage::new(8, 6)
+        .save(d.join("a.png"))
+        .expect("writes");
+    image::RgbImage::new(6, 8)
+        .save(d.join("b.png"))
+        .expect("writes");
+    std::fs::write(
+        d.join("a.cam"),
+        "0.1 -0.2 3 0 -1 0 1 0 0 0 0 1\n0.75 0 0 1 0.5 0.25\n",
+    )
+    .expect("writes");
+    std::fs::write(
+        d.join("b.cam"),
+        "1 2 4 1 0 0 0 0 -1 0 1 0\n0.5 0 0 1.25 0.5 0.5\n",
+    )
+    .expect("writes");
+    let views = read_views(d).expect("the .cam folder reads");
+    assert_eq!(views.len(), 2);
+    let (a, b) = (&views[0].camera, &views[1].camera);
+    assert_eq!(views[0].name, "a.png");
+    // Landscape, paspect 1: fx = fy = 0.75·8 = 6; cx = 0.5·8 − 0.5, cy = 0.25·6 − 0.5.
+    assert_eq!((a.fx, a.fy, a.skew, a.cx, a.cy), (6.0, 6.0, 0.0, 3.5, 1.0));
+    assert_eq!((a.width, a.height), (8, 6));
+    assert_eq!(
+        a.rotation,
+        [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]
+    );
+    assert_eq!(a.translation, [0.1, -0.2, 3.0]);
+    // Portrait (6/8·1.25 < 1): fy = 0.5·8 = 4, fx = 4 / 1.25 = 3.2; cx = 2.5, cy = 3.5.
+    assert_eq!((b.fx, b.fy, b.cx, b.cy), (3.2, 4.0, 2.5, 3.5));
+    assert_eq!(
+        b.rotation,
+        [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]]
+    );
+    assert_eq!(b.translation, [1.0, 2.0, 4.0]);
+    // A world point 3 units in front of camera a on its axis lands on the principal point.
+    let (u, v, z) = a.project([0.2, 0.1, 0.0]).expect("in front");
+    assert!((u - 3.5).abs() < 1e-12 && (v - 1.0).abs() < 1e-12 && (z - 3.0).abs() < 1e-12);
+    // Non-zero distortion is refused, naming the view and the field.
+    std::fs::write(
+        d.join("b.cam"),
+        "1 2 4 1 0 0 0 0 -1 0 1 0\n0.5 0.1 0 1.25 0.5 0.5\n",
+    )
+    .expect("writes");
+    let e = read_views(d)
+        .expect_err("distortion is refused")
+        .to_string();
+    assert!(e.contains("b.png") && e.contains("d0 d1"), "{e}");
+}
+
+/// `--atlas-format exr`: a mesh with UVs gets a float atlas that decodes back with the stitched
+/// colour where the camera sees the mesh, and the MTL points at it.
+#[test]
+fn exr_atlas_is_written_and_reads_back() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    fixture(d);
+    let mesh = meshpatch::shapes::icosphere(2, 1.0);
+    // Planar UVs from x, y: every face gets a non-degenerate UV triangle except at the rim.
+    let corner_uvs: Vec<[f64; 2]> = mesh
+        .triangles()
+        .iter()
+        .flatten()
+        .map(|&v| {
+            let p = mesh.positions()[v as usize];
+            [0.5 + 0.45 * p[0], 0.5 + 0.45 * p[1]]
+        })
+        .collect();
+    let attrs = Attributes {
+        corner_uvs: Some(corner_uvs),
+        ..Attributes::default()
+    };
+    meshpatch::mesh::io::write_obj(&d.join("mesh.obj"), &mesh, &attrs).expect("writes");
+    std::fs::write(d.join("c.json"), json_camera("a.png", 64, ID, "[0, 0, 4]")).expect("writes");
+    let run = Command::new(env!("CARGO_BIN_EXE_texstitch"))
+        .args(["-M", "10", "--atlas-format", "exr"])
+        .arg(d.join("mesh.obj"))
+        .arg(d.join("c.json"))
+        .arg("-o")
+        .arg(d.join("out"))
+        .output()
+        .expect("runs");
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let mtl = std::fs::read_to_string(d.join("out/texture.mtl")).expect("mtl");
+    assert!(mtl.contains("map_Kd texture_atlas.exr"), "{mtl}");
+    assert!(!d.join("out/texture_atlas.png").exists());
+    let atlas = ViewImage::read(&d.join("out/texture_atlas.exr")).expect("EXR decodes");
+    assert_eq!((atlas.width, atlas.height), (1024, 1024));
+    // The atlas centre is (x, y) = (0, 0) on the sphere: the vertex at z = −1 facing the
+    // camera, seen with the image colour (200, 100, 50)/255 — or z = +1 behind, filled with the
+    // mean observed colour, which is that colour too (a uniform image).
+    let c = atlas.pixels[512 * 1024 + 512];
+    let want = [200.0 / 255.0, 100.0 / 255.0, 50.0 / 255.0];
+    assert!((0..3).all(|k| (c[k] - want[k]).abs() < 0.02), "{c:?}");
 }

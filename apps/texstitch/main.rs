@@ -21,7 +21,8 @@ use meshpatch::texture::cameras::{check_in_front, encode_json};
 use meshpatch::texture::metrics::{mean_color_error, seam_energy};
 use meshpatch::texture::synthetic::{builtin_scene, synthetic_scene, SurfaceTexture};
 use meshpatch::texture::{
-    prepare, read_views, Method, PipelineOptions, Prepared, StitchOptions, ViewImage, ViewSpec,
+    prepare, read_views, GradientRule, Method, PipelineOptions, Prepared, SampleOptions,
+    StitchOptions, ViewImage, ViewSpec,
 };
 use meshpatch::timings::Timings;
 use rayon::prelude::*;
@@ -58,12 +59,25 @@ struct Common {
     /// Screening weight λ (relative to the mesh area).
     #[arg(long, default_value_t = 1e-6)]
     lambda: f64,
+    /// Face gradients of patch-poisson: mean (of the patch textures) or least-angle (paper).
+    #[arg(long, default_value = "mean", value_parser = parse_rule)]
+    gradients: GradientRule,
     /// CG relative-residual tolerance.
     #[arg(long, default_value_t = 1e-3)]
     tolerance: f64,
     /// CG iteration cap per channel.
     #[arg(long, default_value_t = 2000)]
     max_iterations: usize,
+    /// Colour key of a dark backdrop: pixels with every channel ≤ this (0..1) are ignored.
+    #[arg(long)]
+    color_key: Option<f32>,
+    /// Ignore samples within this fraction of the image size of a silhouette, depth jump or
+    /// ignored pixel.
+    #[arg(long, default_value_t = 0.0)]
+    edge_margin: f64,
+    /// Fit and apply per-view exposure gains before selection (off by default).
+    #[arg(long)]
+    exposure: bool,
     /// Views to leave out, by name, comma-separated.
     #[arg(long, value_delimiter = ',')]
     exclude: Vec<String>,
@@ -84,6 +98,9 @@ struct StitchArgs {
     /// Stitching method.
     #[arg(long, default_value = "patch-poisson", value_parser = parse_method)]
     method: Method,
+    /// Texture atlas format when the mesh has UVs: png (8-bit) or exr (32-bit float).
+    #[arg(long, default_value = "png", value_parser = ["png", "exr"])]
+    atlas_format: String,
     /// Render the result into this view's camera as OUTDIR/render_NAME.png (repeatable).
     #[arg(long)]
     render_view: Vec<String>,
@@ -125,6 +142,11 @@ struct EvaluateArgs {
     common: Common,
 }
 
+fn parse_rule(s: &str) -> Result<GradientRule, String> {
+    GradientRule::from_name(s)
+        .ok_or_else(|| format!("unknown gradient rule '{s}', expected mean or least-angle"))
+}
+
 fn parse_method(s: &str) -> Result<Method, String> {
     Method::from_name(s).ok_or_else(|| {
         let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
@@ -158,10 +180,17 @@ fn options(c: &Common) -> (PipelineOptions, StitchOptions) {
     let pipeline = PipelineOptions {
         n_patches: c.patches,
         overlap: c.overlap,
+        exposure: c.exposure,
+        sample: SampleOptions {
+            color_key: c.color_key,
+            edge_margin: c.edge_margin,
+            ..SampleOptions::default()
+        },
         ..PipelineOptions::default()
     };
     let mut stitch = StitchOptions {
         lambda: c.lambda,
+        gradients: c.gradients,
         ..StitchOptions::default()
     };
     stitch.cg.tolerance = c.tolerance;
@@ -276,11 +305,14 @@ fn stitch_files(args: StitchArgs) -> Result<()> {
             prepared: &prepared,
             result: &result,
             render_views: &args.render_view,
+            atlas_exr: args.atlas_format == "exr",
         })
     })?;
     let (files, psnrs) = files;
     for (name, p) in &psnrs {
-        eprintln!("texstitch: render into {name}: PSNR {p:.2} dB inside the silhouette");
+        eprintln!(
+            "texstitch: render into {name}: PSNR {p:.2} dB inside the silhouette (and valid pixels)"
+        );
     }
     let total: f64 = timings.stages().iter().map(|(_, s)| s).sum();
     timings.add("total", total);

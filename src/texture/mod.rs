@@ -6,12 +6,13 @@
 //! mesh into uniform overlapping patches without symmetry ([`crate::segment`]), chooses views per
 //! patch by mean viewing angle ([`selection`]) and blends the selected textures by a screened
 //! Poisson equation with least-angle face gradients ([`stitch`]). [`pipeline`] chains the
-//! stages; [`cameras`] reads calibrations, [`synthetic`] makes views with a known texture,
+//! stages, after per-view exposure compensation ([`exposure`]); [`cameras`] reads calibrations, [`synthetic`] makes views with a known texture,
 //! [`metrics`] scores results and [`atlas`] bakes per-vertex colours into a UV texture image.
 
 pub mod atlas;
 pub mod cameras;
 pub mod error;
+pub mod exposure;
 pub mod metrics;
 pub mod pipeline;
 pub mod selection;
@@ -23,5 +24,5 @@ pub use cameras::{read_views, ViewSpec};
 pub use error::TextureError;
 pub use pipeline::{prepare, PipelineOptions, Prepared};
 pub use selection::{select_views, Selection};
-pub use stitch::{stitch, Method, StitchInputs, StitchOptions, Stitched};
+pub use stitch::{stitch, GradientRule, Method, StitchInputs, StitchOptions, Stitched};
 pub use views::{sample_view, sample_views, SampleOptions, ViewImage, ViewSamples};

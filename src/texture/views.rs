@@ -25,8 +25,12 @@ pub struct ViewImage {
     pub width: u32,
     /// Height in pixels.
     pub height: u32,
-    /// `width * height` pixels, row-major, RGB in 0..=1 (the file's values, no gamma change).
+    /// `width * height` pixels, row-major, RGB in 0..=1 for 8-bit files (the file's values, no
+    /// gamma change); float files (OpenEXR) keep their values.
     pub pixels: Vec<[f32; 3]>,
+    /// Per pixel (`width * height`, row-major), whether it shows the object: false where the
+    /// file's alpha channel is below one half. `None` (images without alpha): every pixel.
+    pub valid: Option<Vec<bool>>,
 }
 
 impl ViewImage {
@@ -39,7 +43,37 @@ impl ViewImage {
                 .pixels()
                 .map(|p| p.0.map(|c| c as f32 / 255.0))
                 .collect(),
+            valid: None,
         }
+    }
+
+    /// Converts an 8-bit image with alpha; pixels with alpha below 128 are invalid
+    /// ([`ViewImage::valid`]). Cost: O(pixels).
+    pub fn from_rgba8(image: &image::RgbaImage) -> ViewImage {
+        ViewImage {
+            width: image.width(),
+            height: image.height(),
+            pixels: image
+                .pixels()
+                .map(|p| [p.0[0], p.0[1], p.0[2]].map(|c| c as f32 / 255.0))
+                .collect(),
+            valid: Some(image.pixels().map(|p| p.0[3] >= 128).collect()),
+        }
+    }
+
+    /// Whether pixel `index` (row-major) shows the object: valid in [`ViewImage::valid`] and,
+    /// when `color_key` is `Some(t)`, some channel above `t` (a dark backdrop keyed out).
+    /// Cost: O(1).
+    pub fn is_valid(&self, index: usize, color_key: Option<f32>) -> bool {
+        let alpha = self.valid.as_ref().map_or(true, |v| v[index]);
+        alpha && color_key.map_or(true, |t| self.pixels[index].iter().any(|&c| c > t))
+    }
+
+    /// The pixels (row-major) that show the object ([`ViewImage::is_valid`]). Cost: O(pixels).
+    pub fn valid_mask(&self, color_key: Option<f32>) -> Vec<bool> {
+        (0..self.pixels.len())
+            .map(|i| self.is_valid(i, color_key))
+            .collect()
     }
 
     /// The image as 8 bits per channel (values clamped to 0..=1). Cost: O(pixels).
@@ -51,12 +85,12 @@ impl ViewImage {
         out
     }
 
-    /// Reads the image of `view` (PNG or JPEG) and checks its size against the camera's.
-    /// Errors: [`TextureError::Image`] for a missing or undecodable file,
-    /// [`TextureError::View`] (field `size`) for a size other than the camera's.
+    /// Reads the image of `view` (PNG, JPEG or OpenEXR; [`ViewImage::read`]) and checks its
+    /// size against the camera's. Errors: [`TextureError::Image`] for a missing or undecodable
+    /// file, [`TextureError::View`] (field `size`) for a size other than the camera's.
     /// Cost: O(pixels).
     pub fn load(view: &ViewSpec) -> Result<ViewImage, TextureError> {
-        let img = image::open(&view.image_path).map_err(|e| TextureError::Image {
+        let img = ViewImage::read(&view.image_path).map_err(|e| TextureError::Image {
             view: view.name.clone(),
             path: view.image_path.clone(),
             message: if view.image_path.is_file() {
@@ -65,7 +99,7 @@ impl ViewImage {
                 "missing image".into()
             },
         })?;
-        let (w, h) = (img.width(), img.height());
+        let (w, h) = (img.width, img.height);
         if (w, h) != (view.camera.width, view.camera.height) {
             return Err(TextureError::view(
                 &view.name,
@@ -76,7 +110,50 @@ impl ViewImage {
                 ),
             ));
         }
-        Ok(ViewImage::from_rgb8(&img.to_rgb8()))
+        Ok(img)
+    }
+
+    /// Decodes the image file at `path`: 8-bit images scaled to 0..=1, 16-bit and float images
+    /// (OpenEXR) as floats (EXR values as stored, linear, possibly above 1); an alpha channel
+    /// gives [`ViewImage::valid`] (alpha ≥ ½). Errors: the decoder's. Cost: O(pixels).
+    pub fn read(path: &std::path::Path) -> Result<ViewImage, image::ImageError> {
+        let img = image::open(path)?;
+        let eight_bit = matches!(
+            img.color(),
+            image::ColorType::L8
+                | image::ColorType::La8
+                | image::ColorType::Rgb8
+                | image::ColorType::Rgba8
+        );
+        Ok(match (eight_bit, img.color().has_alpha()) {
+            (true, true) => ViewImage::from_rgba8(&img.to_rgba8()),
+            (true, false) => ViewImage::from_rgb8(&img.to_rgb8()),
+            (false, alpha) => {
+                let f = img.to_rgba32f();
+                ViewImage {
+                    width: f.width(),
+                    height: f.height(),
+                    pixels: f.pixels().map(|p| [p.0[0], p.0[1], p.0[2]]).collect(),
+                    valid: alpha.then(|| f.pixels().map(|p| p.0[3] >= 0.5).collect()),
+                }
+            }
+        })
+    }
+
+    /// The image encoded as an OpenEXR file (32-bit float RGB, values unclamped), in memory.
+    /// Errors: the encoder's (e.g. an empty image). Cost: O(pixels).
+    pub fn encode_exr(&self) -> Result<Vec<u8>, image::ImageError> {
+        let data: Vec<f32> = self.pixels.iter().flatten().copied().collect();
+        let buffer =
+            image::Rgb32FImage::from_raw(self.width, self.height, data).ok_or_else(|| {
+                image::ImageError::Parameter(image::error::ParameterError::from_kind(
+                    image::error::ParameterErrorKind::DimensionMismatch,
+                ))
+            })?;
+        let mut bytes = std::io::Cursor::new(Vec::new());
+        image::DynamicImage::ImageRgb32F(buffer)
+            .write_to(&mut bytes, image::ImageFormat::OpenExr)?;
+        Ok(bytes.into_inner())
     }
 
     /// Bilinear interpolation at pixel coordinates (`u`, `v`) (pixel centres at integers),
@@ -101,17 +178,34 @@ impl ViewImage {
 pub struct SampleOptions {
     /// Depth-test tolerance as a fraction of the mesh diagonal (default 0.005).
     pub depth_tolerance: f64,
-    /// Vertices within this many pixels of a silhouette or depth discontinuity are left
-    /// unobserved (their samples mix in the background or the occluder); 0 (default) disables
-    /// the check.
-    pub edge_margin: u32,
+    /// Vertices within this fraction of the larger image side of a silhouette or depth
+    /// discontinuity of the mesh, or of an invalid pixel ([`ViewImage::is_valid`]), are left
+    /// unobserved: their samples mix in the background or the occluder. The margin in pixels is
+    /// rounded up; 0 (default) checks only the pixels of the bilinear footprint.
+    pub edge_margin: f64,
+    /// Colour key of a dark backdrop: pixels whose channels are all at most this value are
+    /// invalid ([`ViewImage::is_valid`]); `None` (default): only the alpha channel counts.
+    pub color_key: Option<f32>,
 }
 
 impl Default for SampleOptions {
     fn default() -> Self {
         SampleOptions {
             depth_tolerance: 0.005,
-            edge_margin: 0,
+            edge_margin: 0.0,
+            color_key: None,
+        }
+    }
+}
+
+impl SampleOptions {
+    /// The edge margin in pixels for an image of `width` × `height`.
+    pub fn margin_pixels(&self, width: u32, height: u32) -> u32 {
+        let m = (self.edge_margin.max(0.0) * width.max(height) as f64).ceil();
+        if m.is_finite() {
+            m.min(64.0) as u32
+        } else {
+            0
         }
     }
 }
@@ -155,6 +249,7 @@ pub fn sample_view(
     };
     let (w, h) = (camera.width as f64, camera.height as f64);
     let sign = outward_sign(mesh);
+    let margin = opts.margin_pixels(camera.width, camera.height);
     for (i, (p, nrm)) in mesh
         .positions()
         .iter()
@@ -177,9 +272,10 @@ pub fn sample_view(
         if z > buffer.depth[buffer.index(pu as u32, pv as u32)] as f64 + tolerance {
             continue;
         }
-        if opts.edge_margin > 0
-            && near_discontinuity(&buffer, pu, pv, z, tolerance, opts.edge_margin)
-        {
+        if margin > 0 && near_discontinuity(&buffer, pu, pv, z, tolerance, margin) {
+            continue;
+        }
+        if !footprint_valid(image, u, v, margin, opts.color_key) {
             continue;
         }
         out.observed[i] = true;
@@ -232,6 +328,26 @@ fn near_discontinuity(
     false
 }
 
+/// Whether every pixel of the bilinear footprint of (`u`, `v`) (in the image), widened by
+/// `margin` pixels, is valid ([`ViewImage::is_valid`]).
+fn footprint_valid(image: &ViewImage, u: f64, v: f64, margin: u32, key: Option<f32>) -> bool {
+    if image.valid.is_none() && key.is_none() {
+        return true;
+    }
+    let (w, h) = (image.width as i64, image.height as i64);
+    let m = margin as i64;
+    let (i0, j0) = (u.floor() as i64 - m, v.floor() as i64 - m);
+    let (i1, j1) = (u.floor() as i64 + 1 + m, v.floor() as i64 + 1 + m);
+    for j in j0.max(0)..=j1.min(h - 1) {
+        for i in i0.max(0)..=i1.min(w - 1) {
+            if !image.is_valid((j * w + i) as usize, key) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
 /// Samples every view in parallel (rayon); `cameras[k]` goes with `images[k]`.
 /// Errors: [`TextureError::Invalid`] when the counts differ or an image's size is not its
 /// camera's. Cost: the sum of [`sample_view`] over the views, spread over the threads.
@@ -263,4 +379,49 @@ pub fn sample_views(
         .zip(images.par_iter())
         .map(|(c, im)| sample_view(mesh, c, im, opts))
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::Camera;
+
+    #[test]
+    fn exr_round_trip_keeps_floats_and_loads_as_a_view() {
+        let image = ViewImage {
+            width: 3,
+            height: 2,
+            pixels: vec![
+                [0.0, 0.125, 1.0],
+                [0.3, 0.7, 0.123_456_7],
+                [1.5, 2.25, 0.001],
+                [0.5; 3],
+                [0.9, 0.1, 0.2],
+                [0.333_333_3, 0.666_666_7, 1e-6],
+            ],
+            valid: None,
+        };
+        let bytes = image.encode_exr().expect("encodes");
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("v.exr");
+        std::fs::write(&path, &bytes).expect("writes");
+        // Float values come back bit for bit, above 1 included.
+        assert_eq!(ViewImage::read(&path).expect("decodes"), image);
+        let k = [[4.0, 0.0, 1.0], [0.0, 4.0, 0.5], [0.0, 0.0, 1.0]];
+        let id = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let view = ViewSpec {
+            name: "v.exr".into(),
+            image_path: path,
+            camera: Camera::from_krt(k, id, [0.0, 0.0, 4.0], 3, 2).expect("valid camera"),
+        };
+        assert_eq!(ViewImage::load(&view).expect("loads"), image);
+        let wrong = ViewSpec {
+            camera: Camera::from_krt(k, id, [0.0, 0.0, 4.0], 4, 2).expect("valid camera"),
+            ..view
+        };
+        assert!(ViewImage::load(&wrong)
+            .expect_err("size mismatch")
+            .to_string()
+            .contains("size"));
+    }
 }
