@@ -107,7 +107,10 @@ pub fn segment_progress_bar(samples: usize) -> indicatif::ProgressBar {
 pub fn show_segment_progress(bar: &indicatif::ProgressBar, p: meshpatch::segment::Progress) {
     use meshpatch::segment::Progress;
     match p {
-        Progress::Sampling { done, .. } => bar.set_position(done as u64),
+        Progress::Sampling { done, total } => {
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+        }
         Progress::Growing { done, total } => {
             if bar.message() != "growing" {
                 bar.set_message("growing");

@@ -14,9 +14,7 @@ mod outputs;
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand};
-use indicatif::{ProgressBar, ProgressStyle};
 use meshpatch::mesh::io::read_mesh;
-use meshpatch::segment::Progress;
 use meshpatch::texture::cameras::{check_in_front, encode_json};
 use meshpatch::texture::metrics::{mean_color_error, seam_energy};
 use meshpatch::texture::synthetic::{builtin_scene, synthetic_scene, SurfaceTexture};
@@ -31,7 +29,7 @@ use std::process::ExitCode;
 
 /// Multi-view texture stitching with uniform overlapping patches (paper §6.1).
 #[derive(Parser)]
-#[command(name = "texstitch", version, about, long_about = None, args_conflicts_with_subcommands = true)]
+#[command(name = "texstitch", version, about = "Stitch one seamless texture on a mesh from calibrated views, by uniform overlapping patches and a screened Poisson blend", long_about = None, args_conflicts_with_subcommands = true)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -198,25 +196,6 @@ fn options(c: &Common) -> (PipelineOptions, StitchOptions) {
     (pipeline, stitch)
 }
 
-/// The segmentation progress bar.
-fn progress_bar() -> ProgressBar {
-    let bar = ProgressBar::new(0);
-    let style = ProgressStyle::with_template("{msg:9} [{bar:40}] {pos}/{len} {elapsed}")
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> ");
-    bar.set_style(style);
-    bar.set_message("patches");
-    bar
-}
-
-fn show(bar: &ProgressBar, p: Progress) {
-    let (done, total) = match p {
-        Progress::Sampling { done, total } | Progress::Growing { done, total } => (done, total),
-    };
-    bar.set_length(total as u64);
-    bar.set_position(done as u64);
-}
-
 /// Reads the views and their images, leaving out `exclude`; returns all views (for
 /// `--render-view`) and the indices of those kept.
 fn load_views(
@@ -251,8 +230,10 @@ fn run_prepare(
 ) -> Result<Prepared> {
     let cams: Vec<_> = kept.iter().map(|&k| views[k].camera).collect();
     let imgs: Vec<_> = kept.iter().map(|&k| images[k].clone()).collect();
-    let bar = progress_bar();
-    let prepared = prepare(mesh, &cams, &imgs, opts, &|p| show(&bar, p));
+    let bar = common::segment_progress_bar(0);
+    let prepared = prepare(mesh, &cams, &imgs, opts, &|p| {
+        common::show_segment_progress(&bar, p)
+    });
     bar.finish_and_clear();
     Ok(prepared?)
 }
@@ -354,9 +335,9 @@ fn builtin(c: &Common) -> Result<()> {
     let mut timings = Timings::new();
     let scene = timings.time("render", builtin_scene)?;
     let (popts, sopts) = options(c);
-    let bar = progress_bar();
+    let bar = common::segment_progress_bar(0);
     let prepared = prepare(&scene.mesh, &scene.cameras, &scene.images, &popts, &|p| {
-        show(&bar, p)
+        common::show_segment_progress(&bar, p)
     });
     bar.finish_and_clear();
     let prepared = prepared?;

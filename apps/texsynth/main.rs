@@ -39,7 +39,7 @@ use std::process::ExitCode;
 
 /// Symmetric texture synthesis from a patch database with Poisson blending (paper §6.2).
 #[derive(Parser)]
-#[command(name = "texsynth", version, about, long_about = None)]
+#[command(name = "texsynth", version, about = "Synthesize a detailed symmetric texture from a patch database with Poisson blending", long_about = None)]
 #[command(args_conflicts_with_subcommands = true)]
 struct Cli {
     #[command(subcommand)]
