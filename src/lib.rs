@@ -34,6 +34,7 @@ pub mod symmetry;
 pub mod synthesis;
 pub mod texture;
 pub mod timings;
+pub mod vec3;
 
 pub use error::MeshError;
 pub use mesh::TriMesh;

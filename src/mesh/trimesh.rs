@@ -8,6 +8,7 @@
 //! Nothing is recomputed later and no per-vertex `Vec` is allocated.
 
 use crate::error::MeshError;
+use crate::vec3::{cross, norm, sub};
 
 /// Marker for "no element" in index arrays (a boundary side of an edge, an unreached vertex).
 pub const NONE: u32 = u32::MAX;
@@ -463,25 +464,6 @@ pub(crate) fn face_cross(positions: &[[f64; 3]], t: &[u32; 3]) -> [f64; 3] {
     let u = sub(positions[t[1] as usize], a);
     let v = sub(positions[t[2] as usize], a);
     cross(u, v)
-}
-
-/// Component-wise difference `a − b`.
-pub(crate) fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-/// Cross product `a × b`.
-pub(crate) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-/// Euclidean norm.
-pub(crate) fn norm(a: [f64; 3]) -> f64 {
-    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
 }
 
 #[cfg(test)]

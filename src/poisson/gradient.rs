@@ -3,6 +3,7 @@
 //! material): the target gradient field g lives on faces, the unknown f on vertices.
 
 use crate::mesh::TriMesh;
+use crate::vec3::{cross, dot, sub};
 
 /// The gradients of the three hat functions of every face (#F × 3 corners × xyz, in 1/length)
 /// and the face areas. Built once per mesh.
@@ -87,22 +88,6 @@ impl FaceGradients {
     pub fn n_faces(&self) -> usize {
         self.triangles.len()
     }
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@
 //! covers `u ∈ [−½, width − ½]`, `v ∈ [−½, height − ½]`.
 
 use crate::error::MeshError;
+use crate::vec3::{cross, dot, norm, sub};
 
 /// A pinhole perspective camera: intrinsics, image size and extrinsics.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -183,26 +184,6 @@ impl Camera {
         let (r, t) = (&self.rotation, self.translation);
         [0, 1, 2].map(|k| -(r[0][k] * t[0] + r[1][k] * t[1] + r[2][k] * t[2]))
     }
-}
-
-pub(crate) fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn norm(a: [f64; 3]) -> f64 {
-    dot(a, a).sqrt()
 }
 
 pub(crate) fn normalized(a: [f64; 3]) -> Option<[f64; 3]> {

@@ -5,10 +5,12 @@
 //! normals interpolated with the rasterizer's perspective-correct barycentrics and turned
 //! towards the viewer, so open meshes seen from behind are lit too.
 
-use super::camera::{dot, normalized, Camera};
+use super::camera::{normalized, Camera};
 use super::raster::render_depth;
 use crate::error::MeshError;
 use crate::mesh::{TriMesh, NONE};
+use crate::vec3::cross;
+use crate::vec3::dot;
 use image::{Rgb, RgbImage};
 
 /// Appearance of a shaded render.
@@ -180,14 +182,6 @@ pub fn render_preview_oriented(
     Ok(out)
 }
 
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
 fn check_inputs(mesh: &TriMesh, colors: &[[f32; 3]], markers: &[u32]) -> Result<(), MeshError> {
     if colors.len() != mesh.n_vertices() {
         return Err(MeshError::Invalid(format!(
@@ -251,9 +245,9 @@ fn draw_markers(
 
 #[cfg(test)]
 mod tests {
-    use super::super::camera::sub;
     use super::*;
     use crate::shapes::icosphere;
+    use crate::vec3::sub;
 
     fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
         let d = sub(a, b);

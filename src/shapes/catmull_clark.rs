@@ -7,6 +7,8 @@
 //! bit, so after each level one vertex of every pair is computed and the other set to its exact
 //! mirror ([`enforce_mirror`]). Used by [`super::creature`].
 
+use crate::vec3::{add, scale};
+
 /// A closed manifold quad mesh with its mirror map (`sym[i]` = partner of vertex i).
 pub(crate) struct QuadMesh {
     /// Vertex positions, #V.
@@ -147,16 +149,8 @@ fn sorted4(mut q: [u32; 4]) -> [u32; 4] {
     q
 }
 
-fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
 fn add4(p: [[f64; 3]; 4]) -> [f64; 3] {
     add(add(p[0], p[1]), add(p[2], p[3]))
-}
-
-fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
-    [a[0] * s, a[1] * s, a[2] * s]
 }
 
 #[cfg(test)]

@@ -84,6 +84,7 @@ fn rotate_x(p: [f64; 3], c: [f64; 3], angle: f64) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::vec3::{cross, dot, sub};
 
     fn mirror_error(s: &SymmetricShape) -> f64 {
         let m = &s.mesh;
@@ -138,19 +139,5 @@ mod tests {
         let a = posed_creature(1, 0.7);
         let b = posed_creature(1, 0.7);
         assert_eq!(a.mesh.positions(), b.mesh.positions());
-    }
-
-    fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-        [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-    }
-    fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-        [
-            a[1] * b[2] - a[2] * b[1],
-            a[2] * b[0] - a[0] * b[2],
-            a[0] * b[1] - a[1] * b[0],
-        ]
-    }
-    fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-        a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
     }
 }

@@ -284,8 +284,8 @@ mod tests {
             for (k, p) in pts.iter().enumerate() {
                 let q = plane.reflect(*p);
                 let dist = |x: &[f64; 3]| {
-                    let v = super::super::plane::sub(*x, q);
-                    super::super::plane::dot(v, v).sqrt()
+                    let v = crate::vec3::sub(*x, q);
+                    crate::vec3::norm(v)
                 };
                 let best = pts.iter().map(dist).fold(f64::INFINITY, f64::min);
                 assert!((d[k] - best).abs() < 1e-12, "point {k}: {} vs {best}", d[k]);

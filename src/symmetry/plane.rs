@@ -3,6 +3,7 @@
 //! n·x = offset; [`Plane::reflect`] is the mirror map x ↦ x − 2(n·x − offset) n.
 
 use crate::mesh::TriMesh;
+use crate::vec3::{dot, sub};
 
 /// A coordinate axis, naming the plane through the mesh centroid normal to it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -122,14 +123,6 @@ pub(crate) fn centroid(mesh: &TriMesh) -> [f64; 3] {
         }
         scale(c, 1.0 / mesh.n_vertices().max(1) as f64)
     }
-}
-
-pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-pub(crate) fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
 pub(crate) fn scale(a: [f64; 3], s: f64) -> [f64; 3] {

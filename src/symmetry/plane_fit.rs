@@ -19,8 +19,10 @@ use super::mirror::{
     derive_with_index, diagonal_unit, lower_median, DeriveOptions, DerivedSymmetry, MatchBuffers,
     PointIndex,
 };
-use super::plane::{centroid, dot, sub, Plane};
+use super::plane::{centroid, Plane};
 use crate::mesh::TriMesh;
+use crate::vec3::norm;
+use crate::vec3::{dot, sub};
 
 /// Options for [`fit_mirror_plane`].
 #[derive(Debug, Clone, PartialEq)]
@@ -258,8 +260,4 @@ fn add_outer(acc: &mut [[f64; 3]; 3], w: f64, a: [f64; 3], b: [f64; 3]) {
             acc[r][s] += w * a[r] * b[s];
         }
     }
-}
-
-fn norm(a: [f64; 3]) -> f64 {
-    dot(a, a).sqrt()
 }

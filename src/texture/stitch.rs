@@ -13,6 +13,7 @@ use super::selection::Selection;
 use super::views::ViewSamples;
 use crate::poisson::{screened_poisson, CgOptions, CgReport, ScreenedPoisson};
 use crate::segment::IndexSets;
+use crate::vec3::{cross, sub};
 use crate::TriMesh;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -412,18 +413,6 @@ fn blend(
         .map(|i| [0, 1, 2].map(|ch| solved[ch].0[i].clamp(0.0, 1.0) as f32))
         .collect();
     (colors, [solved[0].1, solved[1].1, solved[2].1])
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 #[cfg(test)]

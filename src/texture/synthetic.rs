@@ -12,6 +12,7 @@
 use super::views::ViewImage;
 use crate::error::MeshError;
 use crate::render::{render_depth, Camera};
+use crate::vec3::dot;
 use crate::TriMesh;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -223,10 +224,6 @@ fn gaussian(rng: &mut ChaCha8Rng) -> f32 {
         .map(|_| rng.next_u32() as f32 / u32::MAX as f32)
         .sum();
     (s - 2.0) * 3f32.sqrt()
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 fn unit(a: [f64; 3]) -> [f64; 3] {
