@@ -60,6 +60,25 @@ fn vertex_subjects(s: &Synthesis) -> Vec<u32> {
         .collect()
 }
 
+/// The gates shared by every synthesis test: several subjects used (a hybrid, not a copy),
+/// detail ≥ 3× the target's high-frequency energy and within a factor 2 of the database's,
+/// fidelity (low pass of result − target under 0.03 ≈ 8/255), converged solves. Returns the
+/// distinct subjects used.
+fn assert_quality_gates(s: &Synthesis, q: &Quality) -> Vec<u32> {
+    let mut used = s.subject.clone();
+    used.sort_unstable();
+    used.dedup();
+    assert!(used.len() >= 4, "only subjects {used:?} chosen");
+    assert!(q.hf_result >= 3.0 * q.hf_target, "{q:?}");
+    assert!(
+        q.hf_result <= 2.0 * q.hf_database && q.hf_result >= 0.5 * q.hf_database,
+        "{q:?}"
+    );
+    assert!(q.low_pass_difference < 0.03, "{q:?}");
+    assert!(s.reports.iter().all(|r| r.converged), "{:?}", s.reports);
+    used
+}
+
 #[test]
 fn symmetric_pairs_share_a_subject_and_detail_is_imported() {
     let f = fixture();
@@ -76,20 +95,7 @@ fn symmetric_pairs_share_a_subject_and_detail_is_imported() {
             "vertex {v} and its mirror {p}"
         );
     }
-    // Several subjects are used: a hybrid, not a copy.
-    let mut used = s.subject.clone();
-    used.sort_unstable();
-    used.dedup();
-    assert!(used.len() >= 4, "{used:?}");
-    // Detail: ≥ 3× the target's high-frequency energy, within a factor 2 of the database's.
-    assert!(q.hf_result >= 3.0 * q.hf_target, "{q:?}");
-    assert!(
-        q.hf_result <= 2.0 * q.hf_database && q.hf_result >= 0.5 * q.hf_database,
-        "{q:?}"
-    );
-    // Fidelity: the low pass (scale 2 patch radii) of result − target stays under 0.03 (8/255).
-    assert!(q.low_pass_difference < 0.03, "{q:?}");
-    assert!(s.reports.iter().all(|r| r.converged), "{:?}", s.reports);
+    assert_quality_gates(&s, &q);
 }
 
 #[test]
@@ -281,17 +287,7 @@ fn ict_face_hybrid_is_symmetric_detailed_and_faithful() {
         .filter(|&v| per_vertex[v] != per_vertex[partner[v] as usize])
         .count();
     assert_eq!(broken, 0, "vertices whose mirror has another subject");
-    let mut used = s.subject.clone();
-    used.sort_unstable();
-    used.dedup();
-    assert!(used.len() >= 4, "only subjects {used:?} chosen");
-    assert!(q.hf_result >= 3.0 * q.hf_target, "{q:?}");
-    assert!(
-        q.hf_result <= 2.0 * q.hf_database && q.hf_result >= 0.5 * q.hf_database,
-        "{q:?}"
-    );
-    assert!(q.low_pass_difference < 0.03, "{q:?}");
-    assert!(s.reports.iter().all(|r| r.converged), "{:?}", s.reports);
+    let used = assert_quality_gates(&s, &q);
     eprintln!("ICT: subjects {used:?}, {q:?}, solver {:?}", s.reports);
 }
 

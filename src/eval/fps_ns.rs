@@ -231,7 +231,7 @@ fn fill_labels(mesh: &TriMesh, kept: &[bool], sub: &SubMesh, sub_labels: &[u32])
 /// Dual graph of vertex sets: m–n are neighbours when a mesh edge joins a vertex of each (or a
 /// vertex lies in both). Cost O(#E × memberships per vertex²).
 pub fn dual_graph(mesh: &TriMesh, members: &IndexSets) -> IndexSets {
-    let of_vertex = vertex_patches(mesh.n_vertices(), members);
+    let of_vertex = members.transpose(mesh.n_vertices());
     let mut links = Vec::new();
     for &[a, b] in mesh.edges() {
         for &x in of_vertex.set(a as usize) {
@@ -254,15 +254,6 @@ pub fn dual_graph(mesh: &TriMesh, members: &IndexSets) -> IndexSets {
         }
     }
     IndexSets::from_pairs(members.len(), links)
-}
-
-/// The sets containing each of `n` vertices (the transpose of `members`).
-pub fn vertex_patches(n: usize, members: &IndexSets) -> IndexSets {
-    let mut pairs = Vec::with_capacity(members.total());
-    for (k, set) in members.iter().enumerate() {
-        pairs.extend(set.iter().map(|&v| (v, k as u32)));
-    }
-    IndexSets::from_pairs(n, pairs)
 }
 
 #[cfg(test)]
@@ -293,7 +284,7 @@ mod tests {
                 assert_eq!(p.centres[pk as usize], c.symmetry[p.centres[k] as usize]);
             }
             // Every vertex is in a patch.
-            let of_vertex = vertex_patches(c.mesh.n_vertices(), &p.members);
+            let of_vertex = p.members.transpose(c.mesh.n_vertices());
             assert!((0..c.mesh.n_vertices()).all(|v| !of_vertex.set(v).is_empty()));
             let su = size_uniformity(&c.mesh, &p.members);
             assert!(su > 0.0 && su < 0.2, "SU {su}");

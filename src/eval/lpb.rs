@@ -10,7 +10,6 @@
 //! the grown patches' areas (eq 11's patch size), is within a tolerance (1% in the paper) of a
 //! target, e.g. that of DPC-SA at the same σ.
 
-use super::fps_ns::vertex_patches;
 use crate::geodesic::{fast_marching, FmmGeometry, FmmOptions, GeodesicError, Source, Workspace};
 use crate::mesh::TriMesh;
 use crate::segment::metrics::patch_areas;
@@ -20,7 +19,7 @@ use rayon::prelude::*;
 /// Boundary length ℓ_mn of every directed dual edge, aligned with `patches.neighbors` (row m,
 /// k-th neighbour), mesh units; ℓ_mn = ℓ_nm. Cost O(#F × memberships per vertex³).
 pub fn boundary_lengths(mesh: &TriMesh, patches: &Patches) -> Vec<f64> {
-    let of_vertex = vertex_patches(mesh.n_vertices(), &patches.members);
+    let of_vertex = patches.members.transpose(mesh.n_vertices());
     let mut sides: Vec<(u32, u32, u32)> = Vec::new();
     let edges = mesh.edges();
     for (f, t) in mesh.triangles().iter().enumerate() {

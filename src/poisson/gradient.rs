@@ -79,6 +79,11 @@ impl FaceGradients {
         out
     }
 
+    /// Hat-function gradients of each face (#F × corner × xyz).
+    pub fn basis(&self) -> &[[[f64; 3]; 3]] {
+        &self.basis
+    }
+
     /// Face areas (#F).
     pub fn areas(&self) -> &[f64] {
         &self.areas

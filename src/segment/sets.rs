@@ -61,6 +61,16 @@ impl IndexSets {
         self.members.len()
     }
 
+    /// The transpose: for each of `n` elements, the sets that contain it (ascending).
+    /// Cost O(total log total).
+    pub fn transpose(&self, n: usize) -> IndexSets {
+        let mut pairs = Vec::with_capacity(self.total());
+        for (k, set) in self.iter().enumerate() {
+            pairs.extend(set.iter().map(|&v| (v, k as u32)));
+        }
+        IndexSets::from_pairs(n, pairs)
+    }
+
     /// Iterates over the sets in order.
     pub fn iter(&self) -> impl Iterator<Item = &[u32]> + '_ {
         (0..self.len()).map(move |k| self.set(k))
@@ -80,5 +90,10 @@ mod tests {
         assert_eq!(s.set(2), &[1, 5]);
         assert!(s.contains(2, 5) && !s.contains(2, 4));
         assert_eq!(s.total(), 3);
+        let t = s.transpose(6);
+        assert_eq!(
+            (t.set(1), t.set(3), t.set(5), t.set(0)),
+            (&[2][..], &[0][..], &[2][..], &[][..])
+        );
     }
 }

@@ -11,9 +11,8 @@
 
 use super::selection::Selection;
 use super::views::ViewSamples;
-use crate::poisson::{screened_poisson, CgOptions, CgReport, ScreenedPoisson};
+use crate::poisson::{face_gradients, screened_poisson, CgOptions, CgReport, ScreenedPoisson};
 use crate::segment::IndexSets;
-use crate::vec3::{cross, sub};
 use crate::TriMesh;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -245,24 +244,6 @@ fn fill(colors: Vec<Option<[f32; 3]>>) -> Vec<[f32; 3]> {
     colors.into_iter().map(|c| c.unwrap_or(mean)).collect()
 }
 
-/// Gradients of the three hat functions on every face (#F × corner × xyz), as in
-/// [`crate::poisson::gradient`]: ∇φ_k = n × e_k / |n|², zero on degenerate faces.
-fn hat_gradients(mesh: &TriMesh) -> Vec<[[f64; 3]; 3]> {
-    let p = mesh.positions();
-    mesh.triangles()
-        .iter()
-        .map(|t| {
-            let [a, b, c] = t.map(|v| p[v as usize]);
-            let n = cross(sub(b, a), sub(c, a));
-            let nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-            if nn <= f64::MIN_POSITIVE {
-                return [[0.0; 3]; 3];
-            }
-            [sub(c, b), sub(a, c), sub(b, a)].map(|e| cross(n, e).map(|x| x / nn))
-        })
-        .collect()
-}
-
 /// Per-face target gradients of the three channels (#F × channel × xyz).
 type FaceField = Vec<[[f64; 3]; 3]>;
 
@@ -282,7 +263,8 @@ fn face_gradient(basis: &[[f64; 3]; 3], corner: [[f32; 3]; 3]) -> [[f64; 3]; 3] 
 /// vertex-poisson: on each face, the gradient of the view with the least mean corner angle
 /// among the views observing all three corners; zero when none does.
 fn vertex_gradients(inputs: &StitchInputs) -> FaceField {
-    let basis = hat_gradients(inputs.mesh);
+    let gradients = face_gradients(inputs.mesh);
+    let basis = gradients.basis();
     inputs
         .mesh
         .triangles()
@@ -303,36 +285,15 @@ fn vertex_gradients(inputs: &StitchInputs) -> FaceField {
         .collect()
 }
 
-/// Patches of each vertex, CSR (offsets #V + 1, patch ids ascending).
-fn vertex_patches(n: usize, patches: &IndexSets) -> (Vec<u32>, Vec<u32>) {
-    let mut offsets = vec![0u32; n + 1];
-    for m in 0..patches.len() {
-        for &v in patches.set(m) {
-            offsets[v as usize + 1] += 1;
-        }
-    }
-    for i in 0..n {
-        offsets[i + 1] += offsets[i];
-    }
-    let mut next = offsets.clone();
-    let mut ids = vec![0u32; offsets[n] as usize];
-    for m in 0..patches.len() {
-        for &v in patches.set(m) {
-            ids[next[v as usize] as usize] = m as u32;
-            next[v as usize] += 1;
-        }
-    }
-    (offsets, ids)
-}
-
 /// patch-poisson: on each face, among the patches containing all three corners (else those
 /// containing any corner), the selected textures that observe all three corners; the gradient
 /// of the one with the least mean corner angle ([`GradientRule::LeastAngle`]) or the mean of
 /// their gradients ([`GradientRule::Mean`]); zero when no patch texture observes the face.
 fn patch_gradients(inputs: &StitchInputs, rule: GradientRule) -> FaceField {
-    let basis = hat_gradients(inputs.mesh);
-    let (offsets, ids) = vertex_patches(inputs.mesh.n_vertices(), inputs.patches);
-    let of = |v: u32| &ids[offsets[v as usize] as usize..offsets[v as usize + 1] as usize];
+    let gradients = face_gradients(inputs.mesh);
+    let basis = gradients.basis();
+    let of_vertex = inputs.patches.transpose(inputs.mesh.n_vertices());
+    let of = |v: u32| of_vertex.set(v as usize);
     inputs
         .mesh
         .triangles()
