@@ -4,8 +4,8 @@
 mod common;
 
 use meshpatch::geodesic::{
-    fast_marching, geodesic_distances, FmmGeometry, FmmOptions, GeodesicError, Prune, Remaining,
-    Source, UpdateRule, Workspace,
+    fast_marching, geodesic_distances, FmmGeometry, FmmOptions, GeodesicError, PairBound, Prune,
+    Remaining, Source, UpdateRule, Workspace,
 };
 use meshpatch::mesh::NONE;
 use meshpatch::shapes::{grid_plane, icosphere};
@@ -346,6 +346,67 @@ fn upper_bound_confines_the_front() {
     eprintln!("upper bound: {equal} of {inside} vertices under the bound equal the full run");
     assert!(inside > 100 && equal as f64 >= 0.95 * inside as f64);
     assert!(ws.frozen().len() < mesh.n_vertices() * 3 / 4);
+}
+
+#[test]
+fn pair_bound_confines_the_front_to_the_root_sum_square() {
+    // The symmetric FPS confinement (§3.2, eq 2): on a 40 × 40 plane mirrored across x = 1,
+    // the front from s = (0.5, 1) with the partner term measured from s' = (1.5, 1) and cap 0.6
+    // keeps the vertices with d² + |x_v' − x_s'|² < 0.6², a disc of radius 0.6/√2 ≈ 0.424
+    // around s, since the mirror is an isometry (|x_v' − x_s'| = |x_v − x_s|).
+    let n = 40;
+    let mesh = grid_plane(n, n, 2.0, 2.0);
+    let id = |i: usize, j: usize| (j * (n + 1) + i) as u32;
+    let partner: Vec<u32> = (0..mesh.n_vertices())
+        .map(|v| id(n - v % (n + 1), v / (n + 1)))
+        .collect();
+    let (s, t) = (id(10, 20), id(30, 20));
+    assert_eq!(partner[s as usize], t);
+    let nv = mesh.n_vertices();
+    let (cap, zero) = (vec![0.6; nv], vec![0.0; nv]);
+    let bound = |weight: f64, slack: &[f64]| -> Workspace {
+        let pair_bound = PairBound {
+            cap: &cap,
+            slack,
+            partner: &partner,
+            point: mesh.positions()[t as usize],
+            weight,
+        };
+        let opts = FmmOptions {
+            pair_bound: Some(pair_bound),
+            ..FmmOptions::default()
+        };
+        run(&mesh, &[Source::at(s)], &opts)
+    };
+    let all = full(&mesh, &[Source::at(s)]);
+    let ws = bound(1.0, &zero);
+    let (mut inside, mut equal) = (0usize, 0usize);
+    let pos = mesh.positions();
+    for (v, &exact) in all.iter().enumerate() {
+        let d = ws.distances()[v];
+        let e = euclid(pos[partner[v] as usize], pos[t as usize]);
+        if d.is_finite() {
+            assert!(d * d + e * e < 0.36, "vertex {v}: d {d}, partner term {e}");
+            let radius = euclid(pos[v], pos[s as usize]);
+            assert!(radius < 0.6 / 2f64.sqrt(), "vertex {v} outside the disc");
+        }
+        if exact * exact + e * e < 0.36 {
+            inside += 1;
+            equal += usize::from(d == exact);
+        }
+    }
+    eprintln!("pair bound: {equal} of {inside} admitted vertices equal the full run");
+    assert!(inside > 200 && equal as f64 >= 0.95 * inside as f64);
+    // Weight 0 is the plain upper bound cap + slack, vertex for vertex.
+    let slack = vec![0.05; nv];
+    let plain: Vec<f64> = cap.iter().zip(&slack).map(|(c, h)| c + h).collect();
+    let opts = FmmOptions {
+        upper_bound: Some(&plain),
+        ..FmmOptions::default()
+    };
+    let reference = run(&mesh, &[Source::at(s)], &opts);
+    assert_eq!(bound(0.0, &slack).distances(), reference.distances());
+    assert!(reference.frozen().len() > 2 * ws.frozen().len());
 }
 
 #[test]

@@ -36,10 +36,10 @@ pub enum GeodesicError {
         /// Number of vertices in the mesh.
         n_vertices: usize,
     },
-    /// A per-vertex option array (mask, upper bound, pruning) has the wrong length.
+    /// A per-vertex option array (mask, upper bound, pair bound, pruning) has the wrong length.
     #[error("{what} has {len} entries, but the mesh has {n_vertices} vertices")]
     LengthMismatch {
-        /// Which array ("mask", "upper_bound", "prune").
+        /// Which array ("mask", "upper_bound", "pair_bound cap", ..., "prune").
         what: &'static str,
         /// Its length.
         len: usize,

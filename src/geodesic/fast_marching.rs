@@ -69,6 +69,8 @@ pub struct FmmOptions<'a> {
     /// #V bounds: a vertex is only given a tentative distance strictly below its bound, so
     /// vertices whose distance would reach their bound stay `+inf` and do not expand.
     pub upper_bound: Option<&'a [f64]>,
+    /// A per-vertex bound that leaves room for a second distance (see [`PairBound`]).
+    pub pair_bound: Option<PairBound<'a>>,
     /// Goal-directed pruning (as in A*, but keeping the fast-marching order): a vertex v is
     /// only given a tentative distance d with d + `remaining[v]` < `budget`.
     pub prune: Option<Prune<'a>>,
@@ -89,6 +91,51 @@ pub struct Prune<'a> {
     pub remaining: Remaining<'a>,
     /// Largest distance + remaining of interest (mesh units).
     pub budget: f64,
+}
+
+/// A bound on a root-sum-square of the front's distance and a second distance
+/// ([`FmmOptions::pair_bound`]): the confinement of the sample fronts of §3.2 for the
+/// symmetry-aware distance of eq 2, D̃(i, s)² = D(i, s)² + D(i', s')². A vertex v is only given
+/// a tentative distance d with
+///
+/// d² + (weight · (|x_{partner\[v\]} − point| − slack\[v\]))₊² < (cap\[v\] + slack\[v\])².
+///
+/// The straight line from the partner to `point` is a lower bound of the second distance, so
+/// a vertex left out cannot bring the root-sum-square below its cap. The slack widens both
+/// sides by the reach of a fast-marching update: the cap changes by up to √2 edges from a
+/// vertex to its neighbour, the partner's position by one edge. With weight 0 this is
+/// `upper_bound = cap + slack`.
+#[derive(Debug, Clone, Copy)]
+pub struct PairBound<'a> {
+    /// #V caps of the root-sum-square (mesh units; `+inf` admits every distance).
+    pub cap: &'a [f64],
+    /// #V allowances (mesh units), e.g. the fast-marching margin.
+    pub slack: &'a [f64],
+    /// #V vertices whose straight-line distance to `point` bounds the second distance; an
+    /// index out of range counts as distance 0.
+    pub partner: &'a [u32],
+    /// Where the second distance is measured from.
+    pub point: [f64; 3],
+    /// Factor in \[0, 1\] on the straight-line distance: below 1 it leaves room for a second
+    /// distance that is a little shorter than the first one's mirror would be.
+    pub weight: f64,
+}
+
+impl PairBound<'_> {
+    /// Whether vertex `v` may take the tentative distance `d`.
+    #[inline]
+    fn admits(&self, v: usize, d: f64, positions: &[[f64; 3]]) -> bool {
+        let slack = self.slack[v];
+        let cap = self.cap[v] + slack;
+        if d >= cap {
+            return false;
+        }
+        let e = match positions.get(self.partner[v] as usize) {
+            Some(&p) => self.weight * (crate::vec3::distance(p, self.point) - slack),
+            None => 0.0,
+        };
+        e <= 0.0 || d * d + e * e < cap * cap
+    }
 }
 
 /// Lower bounds of the distance still to go from a vertex ([`Prune`]).
@@ -114,6 +161,7 @@ impl Default for FmmOptions<'_> {
             max_distance: f64::INFINITY,
             targets: None,
             upper_bound: None,
+            pair_bound: None,
             prune: None,
             mix_sources: false,
         }
@@ -220,6 +268,11 @@ fn check_arguments(
     };
     check_len("mask", opts.mask.map(<[bool]>::len))?;
     check_len("upper_bound", opts.upper_bound.map(<[f64]>::len))?;
+    if let Some(b) = opts.pair_bound {
+        check_len("pair_bound cap", Some(b.cap.len()))?;
+        check_len("pair_bound slack", Some(b.slack.len()))?;
+        check_len("pair_bound partner", Some(b.partner.len()))?;
+    }
     let per_vertex = |p: Prune| match p.remaining {
         Remaining::PerVertex(r) => Some(r.len()),
         Remaining::EuclideanTo { slack, .. } => Some(slack.len()),
@@ -397,6 +450,11 @@ impl March<'_, '_, '_> {
         }
         if let Some(bound) = self.opts.upper_bound {
             if d >= bound[vi] {
+                return;
+            }
+        }
+        if let Some(b) = self.opts.pair_bound {
+            if !b.admits(vi, d, self.positions) {
                 return;
             }
         }

@@ -16,7 +16,7 @@ pub mod update;
 pub mod workspace;
 
 pub use error::GeodesicError;
-pub use fast_marching::{fast_marching, FmmOptions, FmmStats, Prune, Remaining, Source};
+pub use fast_marching::{fast_marching, FmmOptions, FmmStats, PairBound, Prune, Remaining, Source};
 pub use geometry::FmmGeometry;
 pub use update::UpdateRule;
 pub use workspace::Workspace;

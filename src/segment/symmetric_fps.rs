@@ -9,10 +9,16 @@
 //! earlier patch, and a vertex equally close to both members of a pair (every self-symmetric
 //! vertex is) belongs to both.
 //!
-//! [`FpsMode::Fast`] confines the two fronts to the vertices they can still improve (§3.2):
-//! each to {i : D(i, s) < D̃_l(i) + h(i)}, since D̃(i, s) ≥ D(i, s); the margin h(i) (twice the
-//! longest edge of the faces around i) keeps the fast-marching values exact near the edge of
-//! the confined region. The two fronts are independent and run in parallel. A self-symmetric
+//! [`FpsMode::Fast`] confines the two fronts to the vertices they can still improve (§3.2).
+//! The paper confines the second front by the first one's distances, which makes them
+//! sequential; here both use a lower bound of the other front's distance instead, the
+//! straight line from the partner i' to the other source, E(i) = |x_{i'} − x_{s'}| ≤ D(i', s'),
+//! so they stay independent and run in parallel: the front from s is confined to
+//! {i : D(i, s)² + (κ(E(i) − h(i)))₊² < (D̃_l(i) + h(i))²} ([`PairBound`], κ = 0.9), and
+//! the one from s' likewise. The margin h(i) (twice the longest edge of the faces around i) keeps the
+//! fast-marching values exact near the edge of the confined region; κ < 1 leaves room for
+//! sides that are not quite isometric. (Confining by D(i, s) < D̃_l(i) + h(i) alone, which
+//! only uses D̃ ≥ D, visits 17% more vertices on horse0.) A self-symmetric
 //! sample (i* = i*') on a mesh whose symmetry line splits it into two mirror halves R and R'
 //! runs two fronts as well, confined to R ∪ L and R' ∪ L (§2.2, `super::halves`), so that
 //! D̃(i, i*) = √(D_R(i, i*)² + D_R'(i', i*)²) in both modes. Pairwise distances
@@ -26,7 +32,7 @@ use super::error::SegmentError;
 use super::fronts::{local_margins, FrontStats, Marcher};
 use super::halves::Halves;
 use super::pairwise::{Pairwise, PairwiseStats};
-use crate::geodesic::{FmmGeometry, FmmOptions, Source, UpdateRule, Workspace};
+use crate::geodesic::{FmmGeometry, FmmOptions, PairBound, Source, UpdateRule, Workspace};
 use crate::mesh::{TriMesh, NONE};
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -42,6 +48,12 @@ const PAIRWISE_BATCH: usize = 2;
 /// How far, in mean edge lengths, the line vertices are linked across the symmetry for the
 /// bounds of D̃0 through the symmetry line (see [`super::pairwise`]).
 const LINE_REACH_EDGES: f64 = 10.0;
+
+/// Weight of the straight-line lower bound of the partner's distance in the confinement of
+/// the sample fronts ([`PairBound`]): 1 would rely on the partner's distance being at least
+/// the straight line minus one margin; 0.9 also leaves 10% for meshes whose two sides are not
+/// isometric (posed TOSCA meshes). Measured on horse0 (M = 100): sampling visits 196k → 168k.
+const PARTNER_WEIGHT: f64 = 0.9;
 
 /// How the sampling computes its distances.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
@@ -253,7 +265,7 @@ struct Fps<'a> {
     margin: Vec<f64>,
     dl: Vec<f64>,
     geodesic: Vec<f64>,
-    bound: Vec<f64>,
+    positions: &'a [[f64; 3]],
     label: Vec<u32>,
     shared: Vec<bool>,
     centres: Vec<u32>,
@@ -307,7 +319,7 @@ impl<'a> Fps<'a> {
             margin,
             dl: vec![f64::INFINITY; n],
             geodesic: vec![f64::INFINITY; n],
-            bound: vec![f64::INFINITY; n],
+            positions: mesh.positions(),
             label: vec![NONE; n],
             shared: vec![false; n],
             centres: Vec::new(),
@@ -379,7 +391,6 @@ impl<'a> Fps<'a> {
     fn clear_samples(&mut self) {
         self.dl.fill(f64::INFINITY);
         self.geodesic.fill(f64::INFINITY);
-        self.bound.fill(f64::INFINITY);
         self.label.fill(NONE);
         self.shared.fill(false);
         self.centres.clear();
@@ -399,6 +410,11 @@ impl<'a> Fps<'a> {
         if !self.heap_valid {
             self.build_heap();
         }
+        let ceiling = self
+            .heap
+            .peek()
+            .map_or(0.0, |&(key, _, _)| f64::from_bits(key));
+        self.pairwise.set_ceiling(ceiling);
         let mut best = Best::default();
         let mut pending = std::mem::take(&mut self.pending);
         let mut held = std::mem::take(&mut self.held);
@@ -550,22 +566,28 @@ impl<'a> Fps<'a> {
     /// a self-symmetric s on a mesh with two mirror halves ([`Halves`]), the front from s
     /// confined to R ∪ L into `ws1` and the one confined to R' ∪ L into `ws2` (§2.2), which
     /// eq 2 combines like those of a proper pair; otherwise one front from s into `ws1`. In
-    /// fast mode the fronts are confined by the bound D̃_l + h (§3.2): a vertex farther than
-    /// that from s (or s') cannot lower D̃_l through it. For a self-symmetric s in fast mode,
+    /// fast mode the fronts are confined by [`PairBound`] (§3.2, see the module doc): a vertex
+    /// left out cannot lower D̃_l through it. For a self-symmetric s in fast mode,
     /// the line fronts of the pairwise bounds run alongside if they have not run yet
     /// ([`Pairwise::prepare_line`]).
     fn run_fronts(&mut self, s: u32, t: u32) -> Result<bool, SegmentError> {
         let fast = self.mode == FpsMode::Fast;
-        let confined = |mask: Option<&'a [bool]>| FmmOptions {
-            upper_bound: fast.then_some(&self.bound[..]),
+        let confined = |mask: Option<&'a [bool]>, other: u32| FmmOptions {
+            pair_bound: fast.then_some(PairBound {
+                cap: &self.dl,
+                slack: &self.margin,
+                partner: self.partner,
+                point: self.positions[other as usize],
+                weight: PARTNER_WEIGHT,
+            }),
             mask,
             ..self.base
         };
         let halves = self.halves.masks.as_ref().filter(|_| s == t);
         let (opts1, opts2) = match halves {
-            Some([r, rp]) => (confined(Some(r)), Some(confined(Some(rp)))),
-            None if s != t => (confined(None), Some(confined(None))),
-            None => (confined(None), None),
+            Some([r, rp]) => (confined(Some(r), s), Some(confined(Some(rp), s))),
+            None if s != t => (confined(None, t), Some(confined(None, s))),
+            None => (confined(None, s), None),
         };
         let (first, second) = (&mut self.sampler, &mut self.sampler2);
         let (ws1, ws2) = (&mut self.ws1, &mut self.ws2);
@@ -603,7 +625,6 @@ impl<'a> Fps<'a> {
         let new = v0.min(v1);
         if new < self.dl[iu] {
             self.dl[iu] = new;
-            self.bound[iu] = new + self.margin[iu];
             (self.label[iu], self.geodesic[iu]) = if v0 <= v1 {
                 (pair.ks, a[iu])
             } else {
