@@ -201,6 +201,8 @@ pub(crate) struct Pairwise<'a> {
     /// Pairs separated by the symmetry line are measured through it; `None` until the line
     /// front has run (fast mode) or the naive reference starts, and when there is no line.
     route: Option<LineRoute>,
+    /// An upper bound of every criterion min{D̃0, D̃_l} from now on ([`Pairwise::set_ceiling`]).
+    ceiling: f64,
     bounding_ws: Workspace,
     slots: Vec<Slot>,
     pub stats: PairwiseStats,
@@ -247,10 +249,18 @@ impl<'a> Pairwise<'a> {
             crossings: Vec::new(),
             landmarks: Vec::new(),
             route: None,
+            ceiling: f64::INFINITY,
             bounding_ws: Workspace::new(n),
             slots: (0..batch.max(1)).map(|_| Slot::new(n)).collect(),
             stats: PairwiseStats::default(),
         }
+    }
+
+    /// Sets an upper bound of every candidate's criterion min{D̃0, D̃_l} from now on (it only
+    /// decreases as samples are added). An upper bound of D̃0 at or above it can never rule a
+    /// candidate out, so the landmark fronts stop there ([`Pairwise::bound_through_landmark`]).
+    pub fn set_ceiling(&mut self, ceiling: f64) {
+        self.ceiling = ceiling;
     }
 
     /// How many candidates one call of [`Pairwise::exact_criteria`] takes.
@@ -483,7 +493,9 @@ impl<'a> Pairwise<'a> {
     /// D(k, k') ≤ D(p, k) + D(p, k') for every k. On a mesh with two mirror halves
     /// ([`Halves`]) the front runs as two, one per half, at once (§2.2), and D(p, k) and
     /// D(p, k') come from the halves of k and k'. Runs once per p (later calls do nothing).
-    /// Cost: one full front.
+    /// The fronts stop at the ceiling C / √2 ([`Pairwise::set_ceiling`]): beyond, a bound
+    /// √2·(D(p, k) + D(p, k')) is at least C and cannot rule out any candidate now or later.
+    /// Cost: at most one full front.
     fn bound_through_landmark(
         &mut self,
         p: u32,
@@ -494,6 +506,11 @@ impl<'a> Pairwise<'a> {
             return Ok(());
         }
         self.landmarks.push(p);
+        let capped = FmmOptions {
+            max_distance: base.max_distance.min(self.ceiling / SQRT_2),
+            ..*base
+        };
+        let base = &capped;
         let mut ws = std::mem::take(&mut self.bounding_ws);
         let mut ws2 = std::mem::take(&mut self.slots[0].ws);
         let source = [Source::at(p)];
