@@ -364,11 +364,15 @@ fn pair_bound_confines_the_front_to_the_root_sum_square() {
     assert_eq!(partner[s as usize], t);
     let nv = mesh.n_vertices();
     let (cap, zero) = (vec![0.6; nv], vec![0.0; nv]);
+    let partner_positions: Vec<[f64; 3]> = partner
+        .iter()
+        .map(|&p| mesh.positions()[p as usize])
+        .collect();
     let bound = |weight: f64, slack: &[f64]| -> Workspace {
         let pair_bound = PairBound {
             cap: &cap,
             slack,
-            partner: &partner,
+            partner_positions: &partner_positions,
             point: mesh.positions()[t as usize],
             weight,
         };

@@ -399,6 +399,23 @@ fn edge_cases() {
         ),
         Err(SegmentError::SymmetryMismatch { .. })
     ));
+    // A map entry out of range, and one that is not sent back: refused, naming the first
+    // vertex whose entry is wrong (vertex 0, the first one checked).
+    let wrong = (1..n as u32)
+        .find(|&j| c.symmetry[j as usize] != 0)
+        .expect("a vertex");
+    for (image, why) in [
+        (n as u32, "does not exist"),
+        (wrong, "does not send it back"),
+    ] {
+        let mut map = c.symmetry.clone();
+        map[0] = image;
+        let e = segment(&c.mesh, &map, &SegmentOptions::default(), &quiet).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!("the symmetry map sends vertex 0 to {image}, which {why}")
+        );
+    }
 }
 
 #[test]

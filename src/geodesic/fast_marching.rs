@@ -98,7 +98,7 @@ pub struct Prune<'a> {
 /// symmetry-aware distance of eq 2, D̃(i, s)² = D(i, s)² + D(i', s')². A vertex v is only given
 /// a tentative distance d with
 ///
-/// d² + (weight · (|x_{partner\[v\]} − point| − slack\[v\]))₊² < (cap\[v\] + slack\[v\])².
+/// d² + (weight · (|partner_positions\[v\] − point| − slack\[v\]))₊² < (cap\[v\] + slack\[v\])².
 ///
 /// The straight line from the partner to `point` is a lower bound of the second distance, so
 /// a vertex left out cannot bring the root-sum-square below its cap. The slack widens both
@@ -111,9 +111,10 @@ pub struct PairBound<'a> {
     pub cap: &'a [f64],
     /// #V allowances (mesh units), e.g. the fast-marching margin.
     pub slack: &'a [f64],
-    /// #V vertices whose straight-line distance to `point` bounds the second distance; an
-    /// index out of range counts as distance 0.
-    pub partner: &'a [u32],
+    /// #V points whose straight-line distance to `point` bounds the second distance (for
+    /// eq 2: the position of each vertex's partner), stored per vertex so that the test reads
+    /// them in the order of the vertices.
+    pub partner_positions: &'a [[f64; 3]],
     /// Where the second distance is measured from.
     pub point: [f64; 3],
     /// Factor in \[0, 1\] on the straight-line distance: below 1 it leaves room for a second
@@ -124,16 +125,14 @@ pub struct PairBound<'a> {
 impl PairBound<'_> {
     /// Whether vertex `v` may take the tentative distance `d`.
     #[inline]
-    fn admits(&self, v: usize, d: f64, positions: &[[f64; 3]]) -> bool {
+    fn admits(&self, v: usize, d: f64) -> bool {
         let slack = self.slack[v];
         let cap = self.cap[v] + slack;
         if d >= cap {
             return false;
         }
-        let e = match positions.get(self.partner[v] as usize) {
-            Some(&p) => self.weight * (crate::vec3::distance(p, self.point) - slack),
-            None => 0.0,
-        };
+        let e =
+            self.weight * (crate::vec3::distance(self.partner_positions[v], self.point) - slack);
         e <= 0.0 || d * d + e * e < cap * cap
     }
 }
@@ -271,7 +270,10 @@ fn check_arguments(
     if let Some(b) = opts.pair_bound {
         check_len("pair_bound cap", Some(b.cap.len()))?;
         check_len("pair_bound slack", Some(b.slack.len()))?;
-        check_len("pair_bound partner", Some(b.partner.len()))?;
+        check_len(
+            "pair_bound partner_positions",
+            Some(b.partner_positions.len()),
+        )?;
     }
     let per_vertex = |p: Prune| match p.remaining {
         Remaining::PerVertex(r) => Some(r.len()),
@@ -454,7 +456,7 @@ impl March<'_, '_, '_> {
             }
         }
         if let Some(b) = self.opts.pair_bound {
-            if !b.admits(vi, d, self.positions) {
+            if !b.admits(vi, d) {
                 return;
             }
         }

@@ -31,6 +31,16 @@ pub enum SegmentError {
         /// Vertices of the mesh.
         n_vertices: usize,
     },
+    /// An entry of the symmetry map is out of range or the map is not an involution.
+    #[error("the symmetry map sends vertex {vertex} to {image}, which {why}")]
+    SymmetryNotInvolution {
+        /// The vertex whose entry is wrong.
+        vertex: u32,
+        /// Its entry.
+        image: u32,
+        /// What is wrong with it.
+        why: &'static str,
+    },
     /// The mesh has no usable geometry ([`crate::mesh::check_geometry`]: a size out of f64's
     /// reach, or no area).
     #[error(transparent)]

@@ -179,6 +179,18 @@ fn check(mesh: &TriMesh, partner: &[u32], opts: &FpsOptions) -> Result<(), Segme
             n_vertices: n,
         });
     }
+    for (v, &image) in partner.iter().enumerate() {
+        let why = match partner.get(image as usize) {
+            None => "does not exist",
+            Some(&back) if back as usize != v => "does not send it back",
+            Some(_) => continue,
+        };
+        return Err(SegmentError::SymmetryNotInvolution {
+            vertex: v as u32,
+            image,
+            why,
+        });
+    }
     if let Some(&vertex) = opts.seeds.iter().find(|&&s| s as usize >= n) {
         return Err(SegmentError::SeedOutOfRange {
             vertex,
@@ -266,6 +278,8 @@ struct Fps<'a> {
     dl: Vec<f64>,
     geodesic: Vec<f64>,
     positions: &'a [[f64; 3]],
+    /// #V: the position of each vertex's partner (for [`PairBound`]).
+    partner_positions: Vec<[f64; 3]>,
     label: Vec<u32>,
     shared: Vec<bool>,
     centres: Vec<u32>,
@@ -320,6 +334,10 @@ impl<'a> Fps<'a> {
             dl: vec![f64::INFINITY; n],
             geodesic: vec![f64::INFINITY; n],
             positions: mesh.positions(),
+            partner_positions: partner
+                .iter()
+                .map(|&p| mesh.positions()[p as usize])
+                .collect(),
             label: vec![NONE; n],
             shared: vec![false; n],
             centres: Vec::new(),
@@ -576,7 +594,7 @@ impl<'a> Fps<'a> {
             pair_bound: fast.then_some(PairBound {
                 cap: &self.dl,
                 slack: &self.margin,
-                partner: self.partner,
+                partner_positions: &self.partner_positions,
                 point: self.positions[other as usize],
                 weight: PARTNER_WEIGHT,
             }),
