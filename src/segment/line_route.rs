@@ -161,8 +161,8 @@ impl LineRoute {
         })
     }
 
-    /// The fronts from i and j, each confined to its side and the line, pruned with its
-    /// budget and capped; the least sum of their values over the line vertices, and the
+    /// The fronts from i and j (run at once), each confined to its side and the line, pruned
+    /// with its budget and capped; the least sum of their values over the line vertices, and the
     /// first line vertex where it is reached ([`NONE`] when none is).
     fn meet(
         &self,
@@ -173,17 +173,23 @@ impl LineRoute {
         base: &FmmOptions,
         (ws_i, ws_j): (&mut Workspace, &mut Workspace),
     ) -> Result<(f64, u32), GeodesicError> {
-        for (from, budget, ws) in [(i, budgets[0], &mut *ws_i), (j, budgets[1], &mut *ws_j)] {
-            let opts = FmmOptions {
-                max_distance: cap,
-                prune: Some(Prune {
-                    remaining: Remaining::PerVertex(self.field(from)),
-                    budget,
-                }),
-                ..*base
-            };
-            marcher.run(&[Source::at(from)], &opts, ws)?;
-        }
+        let opts = |from: u32, budget: f64| FmmOptions {
+            max_distance: cap,
+            prune: Some(Prune {
+                remaining: Remaining::PerVertex(self.field(from)),
+                budget,
+            }),
+            ..*base
+        };
+        let (oi, oj) = (opts(i, budgets[0]), opts(j, budgets[1]));
+        let mut other = Marcher::new(marcher.mesh, marcher.geom);
+        let (ri, rj) = rayon::join(
+            || marcher.run(&[Source::at(i)], &oi, ws_i),
+            || other.run(&[Source::at(j)], &oj, ws_j),
+        );
+        marcher.stats.add(other.stats);
+        ri?;
+        rj?;
         let (a, b) = (ws_i.distances(), ws_j.distances());
         let mut best = (f64::INFINITY, NONE);
         for &p in ws_i.frozen() {
