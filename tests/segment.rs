@@ -130,6 +130,17 @@ fn naive_and_fast_agree_on_a_posed_horse() {
     assert_modes_agree(&mesh, &partner, 60, Vec::new(), 3);
 }
 
+/// A posed dog whose two sides are not isometric within an edge near the sample sources: the
+/// bound of the sample fronts by the partner's straight line (`geodesic::PairBound`) chose
+/// other samples here until the margin was also taken off the straight line.
+#[test]
+fn naive_and_fast_agree_on_a_posed_dog() {
+    let Some((mesh, partner)) = load_tosca("dog1") else {
+        return;
+    };
+    assert_modes_agree(&mesh, &partner, 150, Vec::new(), 0);
+}
+
 #[test]
 fn naive_and_fast_agree_on_a_symmetric_sphere() {
     let mesh = shapes::icosphere(3, 1.0);
