@@ -86,6 +86,8 @@ pub struct FmmGeometry {
     pub(crate) virtuals: Vec<VirtualCorner>,
     /// Concatenated unfolded-strip vertices of the virtual corners.
     pub(crate) strips: Vec<u32>,
+    /// Per vertex, twice the longest edge of the faces around it ([`FmmGeometry::margins`]).
+    margins: Vec<f64>,
 }
 
 /// Relative margin above a right angle for a corner to count as obtuse (keeps exact right
@@ -110,6 +112,7 @@ impl FmmGeometry {
             frames.push(fr.map(|x| Frame32::new(&x)));
         }
         let n = mesh.n_vertices();
+        let margins = margins(mesh);
         let mut offsets = Vec::with_capacity(n + 1);
         let mut wedges = Vec::with_capacity(3 * mesh.n_faces());
         offsets.push(0);
@@ -139,7 +142,19 @@ impl FmmGeometry {
             wedges,
             virtuals,
             strips,
+            margins,
         }
+    }
+
+    /// The fast-marching margin h(v) per vertex (#V, mesh units): twice the longest edge of
+    /// the faces around v, the reach of the triangle updates that give v its value. Fronts
+    /// that are confined or pruned (§3.2, §4.2) widen their tests by it so that the values
+    /// they keep are those of an unconfined front. (A global margin of twice the mesh's
+    /// longest edge chose bitwise the same samples, labels and distances on the TOSCA meshes
+    /// tried, with up to 1.6× more visited vertices; one longest edge per face was not
+    /// enough.) 0 for a vertex of no face.
+    pub fn margins(&self) -> &[f64] {
+        &self.margins
     }
 
     /// Number of vertices of the mesh this was built for.
@@ -171,6 +186,21 @@ fn face_frames(mesh: &TriMesh, tri: [u32; 3]) -> [Frame; 3] {
 }
 
 /// Unfolds the obtuse corners of face `f`; returns their virtual-corner indices or [`NONE`].
+/// [`FmmGeometry::margins`], O(#F).
+fn margins(mesh: &TriMesh) -> Vec<f64> {
+    let mut h = vec![0.0f64; mesh.n_vertices()];
+    for &[a, b, c] in mesh.triangles() {
+        let longest = mesh
+            .distance(a, b)
+            .max(mesh.distance(b, c))
+            .max(mesh.distance(c, a));
+        for v in [a, b, c] {
+            h[v as usize] = h[v as usize].max(2.0 * longest);
+        }
+    }
+    h
+}
+
 fn obtuse_corners(
     mesh: &TriMesh,
     f: usize,

@@ -70,23 +70,3 @@ impl<'a> Marcher<'a> {
         Ok(ws.distances()[to as usize])
     }
 }
-
-/// The fast-marching margin h(v) per vertex (#V, mesh units): twice the longest edge of the
-/// faces around v, the reach of the triangle updates that give v its value, by which the
-/// confined fronts of §3.2 and the pruned ones are widened. (A global margin of twice the
-/// mesh's longest edge chose bitwise the same samples, labels and distances on the TOSCA
-/// meshes tried, with up to 1.6× more visited vertices; one longest edge per face was not
-/// enough.) Cost O(#F).
-pub(crate) fn local_margins(mesh: &TriMesh) -> Vec<f64> {
-    let mut h = vec![0.0f64; mesh.n_vertices()];
-    for &[a, b, c] in mesh.triangles() {
-        let longest = mesh
-            .distance(a, b)
-            .max(mesh.distance(b, c))
-            .max(mesh.distance(c, a));
-        for v in [a, b, c] {
-            h[v as usize] = h[v as usize].max(2.0 * longest);
-        }
-    }
-    h
-}

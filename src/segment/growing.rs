@@ -14,7 +14,7 @@
 //! share the set), and collects its memberships locally, so no task allocates a #V array.
 
 use super::error::SegmentError;
-use super::fronts::{local_margins, FrontStats, Marcher};
+use super::fronts::{FrontStats, Marcher};
 use super::patches::Patches;
 use super::sets::IndexSets;
 use crate::geodesic::{
@@ -140,9 +140,8 @@ struct Ctx<'a> {
     partner: &'a [u32],
     patches: &'a Patches,
     opts: GrowOptions,
-    /// The fast-marching margin h per vertex (#V, mesh units; empty when no threshold is
-    /// computed).
-    margins: Vec<f64>,
+    /// The fast-marching margin h per vertex (#V, mesh units, [`FmmGeometry::margins`]).
+    margins: &'a [f64],
     /// Half the mean edge length (mesh units).
     half_edge: f64,
 }
@@ -177,7 +176,7 @@ pub fn grow_patches(
         partner,
         patches,
         opts: *opts,
-        margins: local_margins(mesh),
+        margins: geom.margins(),
         half_edge: 0.5 * mesh.mean_edge_length(),
     };
     let sym = opts.distance == GrowingDistance::SymmetryAware;
@@ -277,7 +276,7 @@ pub fn overlap_distances(
             distance: GrowingDistance::Geodesic,
             rule,
         },
-        margins: Vec::new(),
+        margins: geom.margins(),
         half_edge: 0.0,
     };
     let pool = Mutex::new(Vec::new());
@@ -449,7 +448,7 @@ impl Ctx<'_> {
                 prune: Some(Prune {
                     remaining: Remaining::EuclideanTo {
                         point: self.mesh.positions()[cn as usize],
-                        slack: &self.margins,
+                        slack: self.margins,
                     },
                     budget,
                 }),

@@ -24,9 +24,9 @@
 //! Pairs that L does not separate (no line, a line with gaps, partners on one side) keep the
 //! single front from i to i' ([`super::pairwise`]).
 
-use super::fronts::{local_margins, Marcher};
+use super::fronts::Marcher;
 use crate::geodesic::{FmmOptions, GeodesicError, Prune, Remaining, Source, Workspace};
-use crate::mesh::{TriMesh, NONE};
+use crate::mesh::NONE;
 
 /// Relative widening of the pruning for the fast-marching error of g (the same as the line
 /// bounds of [`super::pairwise`]).
@@ -51,16 +51,17 @@ pub(crate) struct LineRoute {
 }
 
 impl LineRoute {
-    /// Routes on `mesh` with the sides of its symmetry line (`side`: #V, from
-    /// [`Halves`]). `abs_slack` (mesh units) widens every budget. Cost O(#F).
-    pub fn new(mesh: &TriMesh, side: Vec<u32>, abs_slack: f64) -> LineRoute {
+    /// Routes with the sides of the symmetry line (`side`: #V, from [`Halves`]) and the
+    /// fast-marching margins (`margin`: #V, [`crate::geodesic::FmmGeometry::margins`]).
+    /// `abs_slack` (mesh units) widens every budget. Cost O(#V).
+    pub fn new(side: Vec<u32>, margin: &[f64], abs_slack: f64) -> LineRoute {
         let n = side.len();
         LineRoute {
             side,
             fields: Vec::new(),
             line_distance: None,
             upper: vec![f64::INFINITY; n],
-            margin: local_margins(mesh),
+            margin: margin.to_vec(),
             abs_slack,
         }
     }
@@ -232,7 +233,7 @@ mod tests {
         marcher.run(&line, &mixed, &mut ws1).expect("line front");
         let g = ws1.distances().to_vec();
         let side = Halves::new(mesh, partner).side;
-        let mut pruned = LineRoute::new(mesh, side.clone(), 0.0);
+        let mut pruned = LineRoute::new(side.clone(), geom.margins(), 0.0);
         pruned.set_line_distance(&g);
         let mut checked = 0;
         for i in (0..n as u32).step_by(97) {
@@ -246,7 +247,7 @@ mod tests {
             // The bound the budget comes from (in the sampling: a path through the line).
             pruned.set_upper(i as usize, j as usize, 1.2 * direct);
             pruned.prepare_pair(i, j);
-            let mut unpruned = LineRoute::new(mesh, side.clone(), 0.0);
+            let mut unpruned = LineRoute::new(side.clone(), geom.margins(), 0.0);
             unpruned.prepare_pair(i, j);
             let (ws, inf) = ((&mut ws1, &mut ws2), f64::INFINITY);
             let d = pruned

@@ -212,7 +212,7 @@ impl<'a> Pairwise<'a> {
     /// Self-symmetric vertices get D̃0 = +inf exactly (eq 4); the others start from the
     /// Euclidean lower bound. `halves`: the sides of the symmetry line of the same map.
     /// `margins`: #V, the fast-marching margin h (twice the longest edge around each vertex,
-    /// [`super::fronts::local_margins`]). `mean_edge` (mesh units) sets the absolute slack of
+    /// [`crate::geodesic::FmmGeometry::margins`]). `mean_edge` (mesh units) sets the absolute slack of
     /// the bounds; `line_reach` (mesh units) caps the fronts that link line vertices.
     /// `batch`: how many candidates [`Pairwise::exact_criteria`] resolves at once (in
     /// parallel).
@@ -449,7 +449,11 @@ impl<'a> Pairwise<'a> {
             self.line_reach,
             [&mut head[0].ws, second],
         )?;
-        let mut route = LineRoute::new(marcher.mesh, self.halves.side.clone(), self.line_slack);
+        let mut route = LineRoute::new(
+            self.halves.side.clone(),
+            marcher.geom.margins(),
+            self.line_slack,
+        );
         let to_line = ws_mixed.distances();
         route.set_line_distance(to_line);
         let (g, label) = (ws.distances(), ws.labels());

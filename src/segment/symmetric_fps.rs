@@ -29,7 +29,7 @@
 //! must agree with (same samples, labels and distances, bit for bit).
 
 use super::error::SegmentError;
-use super::fronts::{local_margins, FrontStats, Marcher};
+use super::fronts::{FrontStats, Marcher};
 use super::halves::Halves;
 use super::pairwise::{Pairwise, PairwiseStats};
 use crate::geodesic::{FmmGeometry, FmmOptions, PairBound, Source, UpdateRule, Workspace};
@@ -274,7 +274,7 @@ struct Fps<'a> {
     components: &'a [u32],
     mode: FpsMode,
     base: FmmOptions<'static>,
-    margin: Vec<f64>,
+    margin: &'a [f64],
     dl: Vec<f64>,
     geodesic: Vec<f64>,
     positions: &'a [[f64; 3]],
@@ -308,12 +308,12 @@ impl<'a> Fps<'a> {
     ) -> Self {
         let n = mesh.n_vertices();
         let mean_edge = mesh.mean_edge_length();
-        let margin = local_margins(mesh);
+        let margin = geom.margins();
         let pairwise = Pairwise::new(
             partner,
             halves,
             mesh.positions(),
-            &margin,
+            margin,
             mean_edge,
             LINE_REACH_EDGES * mean_edge,
             PAIRWISE_BATCH,
@@ -593,7 +593,7 @@ impl<'a> Fps<'a> {
         let confined = |mask: Option<&'a [bool]>, other: u32| FmmOptions {
             pair_bound: fast.then_some(PairBound {
                 cap: &self.dl,
-                slack: &self.margin,
+                slack: self.margin,
                 partner_positions: &self.partner_positions,
                 point: self.positions[other as usize],
                 weight: PARTNER_WEIGHT,
