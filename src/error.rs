@@ -6,17 +6,35 @@
 
 use std::path::PathBuf;
 
+/// A file or directory that could not be opened, read, listed or written, and the OS's
+/// reason. Shared by the error types of every stage that touches files, so each names the
+/// path the same way.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {source}", path.display())]
+pub struct FileError {
+    /// The file or directory involved.
+    pub path: PathBuf,
+    /// The underlying I/O error.
+    #[source]
+    pub source: std::io::Error,
+}
+
+impl FileError {
+    /// The error of `source` on `path`.
+    pub fn new(path: impl Into<PathBuf>, source: std::io::Error) -> FileError {
+        FileError {
+            path: path.into(),
+            source,
+        }
+    }
+}
+
 /// An error in mesh data, either parsed from a file or given programmatically.
 #[derive(Debug, thiserror::Error)]
 pub enum MeshError {
     /// The file could not be opened, read or written.
-    #[error("{}: {source}", path.display())]
-    Io {
-        /// The file involved.
-        path: PathBuf,
-        /// The underlying I/O error.
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Io(#[from] FileError),
     /// The file's syntax could not be read.
     #[error("{}:{line}: {message}", path.display())]
     Parse {
@@ -82,7 +100,7 @@ impl MeshError {
     /// Errors that already name a file are returned unchanged.
     pub fn in_file(self, path: impl Into<PathBuf>) -> MeshError {
         match self {
-            e @ (MeshError::Io { .. }
+            e @ (MeshError::Io(_)
             | MeshError::Parse { .. }
             | MeshError::Unsupported { .. }
             | MeshError::InFile { .. }) => e,
@@ -91,5 +109,25 @@ impl MeshError {
                 source: Box::new(e),
             },
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eval::EvalError;
+    use crate::synthesis::SynthError;
+
+    #[test]
+    fn file_errors_read_the_same_in_every_stage() {
+        let e = || FileError::new("/no/such/file.off", std::io::Error::other("gone"));
+        let expected = "/no/such/file.off: gone";
+        assert_eq!(MeshError::from(e()).to_string(), expected);
+        assert_eq!(SynthError::from(e()).to_string(), expected);
+        assert_eq!(EvalError::from(e()).to_string(), expected);
+        let io = MeshError::from(e());
+        assert!(
+            matches!(io.in_file("other.off"), MeshError::Io(f) if f.path.ends_with("file.off"))
+        );
     }
 }

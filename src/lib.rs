@@ -40,5 +40,5 @@ pub mod texture;
 pub mod timings;
 pub mod vec3;
 
-pub use error::MeshError;
+pub use error::{FileError, MeshError};
 pub use mesh::TriMesh;

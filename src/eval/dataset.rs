@@ -65,10 +65,7 @@ pub fn read_dataset(path: &Path) -> Result<Vec<Entry>, EvalError> {
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> EvalError + '_ {
-    move |source| EvalError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
+    move |source| EvalError::Io(crate::FileError::new(path.to_path_buf(), source))
 }
 
 fn read_directory(dir: &Path) -> Result<Vec<Entry>, EvalError> {

@@ -4,6 +4,7 @@ use crate::options::OptionError;
 use crate::segment::SegmentError;
 use crate::spectral::SpectralError;
 use crate::symmetry::SymmetryError;
+use crate::FileError;
 use crate::MeshError;
 use std::path::PathBuf;
 
@@ -11,13 +12,8 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum EvalError {
     /// A file or directory could not be read.
-    #[error("{}: {source}", path.display())]
-    Io {
-        /// The path involved.
-        path: PathBuf,
-        /// The underlying error.
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Io(#[from] FileError),
     /// The JSON manifest is malformed.
     #[error("{}: {message}", path.display())]
     Manifest {

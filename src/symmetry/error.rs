@@ -3,19 +3,15 @@
 //! Every message names what is wrong and where: the file and 1-based line for file data, the
 //! offending vertex for maps given programmatically (see `../shared/STYLE.md`, "errors as values").
 
+use crate::FileError;
 use std::path::PathBuf;
 
 /// An error in a vertex symmetry map (paper §1.4: every vertex i has a partner i').
 #[derive(Debug, thiserror::Error)]
 pub enum SymmetryError {
     /// The file could not be opened, read or written.
-    #[error("{}: {source}", path.display())]
-    Io {
-        /// The file involved.
-        path: PathBuf,
-        /// The underlying I/O error.
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Io(#[from] FileError),
     /// A line holds something other than one non-negative integer.
     #[error("{}:{line}: '{text}' is not a vertex index", path.display())]
     NotANumber {

@@ -70,10 +70,7 @@ pub fn read_symmetry_for(
 /// Errors: [`SymmetryError::Io`] naming `path` and the OS reason. Cost: O(#V).
 pub fn write_symmetry(path: impl AsRef<Path>, map: &SymmetryMap) -> Result<(), SymmetryError> {
     let path = path.as_ref();
-    let io_err = |source| SymmetryError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
+    let io_err = |source| SymmetryError::Io(crate::FileError::new(path.to_path_buf(), source));
     let mut text = String::with_capacity(8 * map.len());
     for &j in map.as_slice() {
         text.push_str(&j.to_string());
@@ -83,10 +80,8 @@ pub fn write_symmetry(path: impl AsRef<Path>, map: &SymmetryMap) -> Result<(), S
 }
 
 fn read_text(path: &Path) -> Result<String, SymmetryError> {
-    std::fs::read_to_string(path).map_err(|source| SymmetryError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+    std::fs::read_to_string(path)
+        .map_err(|source| SymmetryError::Io(crate::FileError::new(path.to_path_buf(), source)))
 }
 
 /// One index line of a file: its 1-based line number and its 0-based index.

@@ -53,10 +53,8 @@ pub fn load_database(path: &Path) -> Result<Database, SynthError> {
     let mut subjects = Vec::with_capacity(entries.len());
     for e in &entries {
         let name = subject_name(&e.mesh);
-        let bytes = std::fs::read(&e.mesh).map_err(|source| SynthError::Io {
-            path: e.mesh.clone(),
-            source,
-        })?;
+        let bytes = std::fs::read(&e.mesh)
+            .map_err(|source| SynthError::Io(crate::FileError::new(e.mesh.clone(), source)))?;
         let loaded = parse_mesh(&bytes, &e.mesh).map_err(|source| SynthError::Mesh {
             subject: name.clone(),
             source,
@@ -86,10 +84,7 @@ pub fn load_database(path: &Path) -> Result<Database, SynthError> {
 /// The subject entries of the database at `path`. Errors: unreadable directory or manifest,
 /// malformed manifest line. Cost O(files).
 pub fn list_entries(path: &Path) -> Result<Vec<Entry>, SynthError> {
-    let io = |source| SynthError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
+    let io = |source| SynthError::Io(crate::FileError::new(path.to_path_buf(), source));
     if path.is_dir() {
         let manifest = path.join("manifest.txt");
         if manifest.is_file() {
@@ -119,10 +114,8 @@ fn is_mesh_file(p: &Path) -> bool {
 }
 
 fn read_manifest(path: &Path) -> Result<Vec<Entry>, SynthError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SynthError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|source| SynthError::Io(crate::FileError::new(path.to_path_buf(), source)))?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let mut entries = Vec::new();
     for (i, line) in text.lines().enumerate() {

@@ -3,6 +3,7 @@
 
 use crate::options::OptionError;
 use crate::segment::SegmentError;
+use crate::FileError;
 use crate::MeshError;
 use std::path::PathBuf;
 
@@ -10,13 +11,8 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum SynthError {
     /// A file or directory could not be read or listed.
-    #[error("cannot read {path}: {source}")]
-    Io {
-        /// The path.
-        path: PathBuf,
-        /// The OS error.
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Io(#[from] FileError),
     /// A subject's mesh could not be parsed.
     #[error("subject {subject}: {source}")]
     Mesh {

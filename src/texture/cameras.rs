@@ -97,10 +97,8 @@ pub fn read_views(path: &Path) -> Result<Vec<ViewSpec>, TextureError> {
 }
 
 fn read_text(path: &Path) -> Result<String, TextureError> {
-    std::fs::read_to_string(path).map_err(|source| TextureError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+    std::fs::read_to_string(path)
+        .map_err(|source| TextureError::Io(crate::FileError::new(path.to_path_buf(), source)))
 }
 
 /// Image size from the file header; errors name the view.
@@ -194,10 +192,8 @@ pub fn read_middlebury(path: &Path) -> Result<Vec<ViewSpec>, TextureError> {
 /// Errors: an image without a `.cam` file or a `.cam` without an image (count mismatch), parse
 /// errors with the line.
 pub fn read_cam_folder(dir: &Path) -> Result<Vec<ViewSpec>, TextureError> {
-    let entries = std::fs::read_dir(dir).map_err(|source| TextureError::Io {
-        path: dir.to_path_buf(),
-        source,
-    })?;
+    let entries = std::fs::read_dir(dir)
+        .map_err(|source| TextureError::Io(crate::FileError::new(dir.to_path_buf(), source)))?;
     let mut files: Vec<PathBuf> = entries.filter_map(|e| e.ok().map(|e| e.path())).collect();
     files.sort();
     let is_image = |p: &Path| {

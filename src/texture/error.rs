@@ -6,19 +6,15 @@ use crate::error::MeshError;
 use crate::options::OptionError;
 use crate::render::CameraError;
 use crate::segment::error::SegmentError;
+use crate::FileError;
 use std::path::PathBuf;
 
 /// An error of the texture-stitching pipeline.
 #[derive(Debug, thiserror::Error)]
 pub enum TextureError {
-    /// A camera file could not be read.
-    #[error("{}: {source}", path.display())]
-    Io {
-        /// The file involved.
-        path: PathBuf,
-        /// The underlying I/O error.
-        source: std::io::Error,
-    },
+    /// A camera file or the views' directory could not be read.
+    #[error(transparent)]
+    Io(#[from] FileError),
     /// A camera file has a syntax error.
     #[error("{}:{line}: {message}", path.display())]
     Parse {

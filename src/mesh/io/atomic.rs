@@ -14,10 +14,8 @@ use std::path::Path;
 /// the directory is not writable, the disk is full or the rename fails. Cost: O(bytes.len())
 /// plus one fsync.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), MeshError> {
-    write_atomic_io(path, bytes).map_err(|source| MeshError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+    write_atomic_io(path, bytes)
+        .map_err(|source| MeshError::Io(crate::FileError::new(path.to_path_buf(), source)))
 }
 
 /// [`write_atomic`] with the bare I/O error, for writers whose error type names `path` itself

@@ -89,10 +89,8 @@ impl MeshFormat {
 /// plus [`crate::TriMesh::new`].
 pub fn read_mesh(path: &Path) -> Result<LoadedMesh, MeshError> {
     let format = MeshFormat::from_path(path)?;
-    let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = std::fs::read(path)
+        .map_err(|source| MeshError::Io(crate::FileError::new(path.to_path_buf(), source)))?;
     parse_as(format, &bytes, path)
 }
 
