@@ -185,7 +185,6 @@ fn face_frames(mesh: &TriMesh, tri: [u32; 3]) -> [Frame; 3] {
     [0, 1, 2].map(|k| Frame::from_lengths(len[k], len[(k + 2) % 3], len[(k + 1) % 3]))
 }
 
-/// Unfolds the obtuse corners of face `f`; returns their virtual-corner indices or [`NONE`].
 /// [`FmmGeometry::margins`], O(#F).
 fn margins(mesh: &TriMesh) -> Vec<f64> {
     let mut h = vec![0.0f64; mesh.n_vertices()];
@@ -201,6 +200,7 @@ fn margins(mesh: &TriMesh) -> Vec<f64> {
     h
 }
 
+/// Unfolds the obtuse corners of face `f`; returns their virtual-corner indices or [`NONE`].
 fn obtuse_corners(
     mesh: &TriMesh,
     f: usize,

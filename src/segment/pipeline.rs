@@ -162,7 +162,8 @@ fn run_stages(
 }
 
 /// Scores a finished segmentation (SU and SS of the core and grown patches, §5.1 eqs 11–12),
-/// timing it as the `metrics` stage, and assembles the [`Segmentation`]. Cost O(#V + #F).
+/// timing it as the `metrics` stage, and assembles the [`Segmentation`]. Cost O(#V + #F), the
+/// four measures in parallel.
 pub fn scored(
     mesh: &TriMesh,
     partner: &[u32],
@@ -172,10 +173,21 @@ pub fn scored(
     mut timings: Timings,
 ) -> Segmentation {
     let start = std::time::Instant::now();
-    let su_core = size_uniformity(mesh, &patches.members);
-    let su_grown = size_uniformity(mesh, &grown.members);
-    let ss_core = segmentation_symmetry(&patches.members, &patches.pair_of, partner);
-    let ss_grown = segmentation_symmetry(&grown.members, &patches.pair_of, partner);
+    let pair_of = &patches.pair_of;
+    let ((su_core, su_grown), (ss_core, ss_grown)) = rayon::join(
+        || {
+            rayon::join(
+                || size_uniformity(mesh, &patches.members),
+                || size_uniformity(mesh, &grown.members),
+            )
+        },
+        || {
+            rayon::join(
+                || segmentation_symmetry(&patches.members, pair_of, partner),
+                || segmentation_symmetry(&grown.members, pair_of, partner),
+            )
+        },
+    );
     timings.add("metrics", start.elapsed().as_secs_f64());
     Segmentation {
         sampling,

@@ -15,11 +15,11 @@
 //! straight line from the partner i' to the other source, E(i) = |x_{i'} − x_{s'}| ≤ D(i', s'),
 //! so they stay independent and run in parallel: the front from s is confined to
 //! {i : D(i, s)² + (κ(E(i) − h(i)))₊² < (D̃_l(i) + h(i))²} ([`PairBound`], κ = 0.9), and
-//! the one from s' likewise. The margin h(i) (twice the longest edge of the faces around i) keeps the
-//! fast-marching values exact near the edge of the confined region; κ < 1 leaves room for
-//! sides that are not quite isometric. (Confining by D(i, s) < D̃_l(i) + h(i) alone, which
-//! only uses D̃ ≥ D, visits 17% more vertices on horse0.) A self-symmetric
-//! sample (i* = i*') on a mesh whose symmetry line splits it into two mirror halves R and R'
+//! the one from s' likewise. The margin h(i) (twice the longest edge of the faces around i,
+//! [`FmmGeometry::margins`]) keeps the fast-marching values exact near the edge of the
+//! confined region; κ < 1 leaves room for sides that are not quite isometric. (Confining by
+//! D(i, s) < D̃_l(i) + h(i) alone, which only uses D̃ ≥ D, visits 17% more vertices on
+//! horse0.) A self-symmetric sample (i* = i*') on a mesh whose symmetry line splits it into two mirror halves R and R'
 //! runs two fronts as well, confined to R ∪ L and R' ∪ L (§2.2, `super::halves`), so that
 //! D̃(i, i*) = √(D_R(i, i*)² + D_R'(i', i*)²) in both modes. Pairwise distances
 //! are computed lazily, greedily in decreasing order of the criterion, with early abandon and
