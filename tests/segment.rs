@@ -141,6 +141,39 @@ fn naive_and_fast_agree_on_a_posed_dog() {
     assert_modes_agree(&mesh, &partner, 150, Vec::new(), 0);
 }
 
+/// A grid mirrored between two of its columns, with a symmetric bump: no vertex is its own
+/// mirror, so there is no symmetry line. The bounds of D̃0 then come from the seam, the
+/// vertices joined to their partner by an edge: the modes agree, and the fast mode measures
+/// few pairwise distances exactly (255 without the seam bounds, fewer than 40 with them).
+#[test]
+fn a_mirror_between_vertices_is_bounded_through_the_seam() {
+    let n = 59; // cells per row: 60 columns of vertices, the mirror between columns 29 and 30
+    let flat = shapes::grid_plane(n, n, 2.0, 2.0);
+    let positions: Vec<[f64; 3]> = flat
+        .positions()
+        .iter()
+        .map(|&[x, y, _]| {
+            let (u, v) = ((x - 1.0).abs() - 0.4, y - 1.0);
+            [x, y, 0.2 * (-8.0 * (u * u + v * v)).exp()]
+        })
+        .collect();
+    let mesh = TriMesh::new(positions, flat.triangles().to_vec()).expect("valid grid");
+    let row = n as u32 + 1;
+    let partner: Vec<u32> = (0..mesh.n_vertices() as u32)
+        .map(|v| (v / row) * row + (n as u32 - v % row))
+        .collect();
+    assert!(partner.iter().enumerate().all(|(v, &p)| p as usize != v));
+    assert_modes_agree(&mesh, &partner, 100, Vec::new(), 0);
+    let geom = FmmGeometry::new(&mesh);
+    let o = FpsOptions {
+        n_samples: 100,
+        ..FpsOptions::default()
+    };
+    let fast = symmetric_fps(&mesh, &geom, &partner, &o, &mut |_| {}).expect("fps runs");
+    let exact = fast.stats.pairwise_counts.exact;
+    assert!(exact < 40, "{exact} exact pairwise distances");
+}
+
 #[test]
 fn naive_and_fast_agree_on_a_symmetric_sphere() {
     let mesh = shapes::icosphere(3, 1.0);

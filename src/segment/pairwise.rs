@@ -52,7 +52,7 @@ use super::fronts::{FrontStats, Marcher};
 use super::halves::Halves;
 use super::line_route::LineRoute;
 use crate::geodesic::{FmmOptions, GeodesicError, Source, Workspace};
-use crate::mesh::NONE;
+use crate::mesh::{TriMesh, NONE};
 use crate::vec3;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -415,10 +415,7 @@ impl<'a> Pairwise<'a> {
     ) -> Result<(), GeodesicError> {
         let n = self.partner.len();
         self.nearest_line = vec![NONE; n];
-        let line: Vec<Source> = (0..n as u32)
-            .filter(|&i| self.partner[i as usize] == i)
-            .map(Source::at)
-            .collect();
+        let line = line_sources(marcher.mesh, self.partner, self.halves);
         if line.is_empty() || line.len() == n {
             return Ok(());
         }
@@ -736,6 +733,27 @@ fn coarse_allowance(margins: &[f64], mean_edge: f64) -> Vec<f64> {
     margins
         .iter()
         .map(|&h| (0.5 * h - COARSE_EDGES * mean_edge).max(0.0))
+        .collect()
+}
+
+/// The sources of the line fronts ([`Pairwise::bound_through_line`]): the self-symmetric
+/// vertices, the symmetry line. When they do not split the mesh into two mirror halves (no
+/// self-symmetric vertex at all, as when a mirror plane passes between the vertices of a
+/// grid, or a line with gaps, as on a scan whose map was derived from a plane), also the
+/// vertices joined to their partner by an edge: the seam where the two sides meet. Without
+/// them such a mesh has no bound of D̃0 from above near the plane, and every candidate there
+/// needs a front of its own (a 490k-vertex grid mirrored between two columns: 4,622 exact
+/// D̃0 and 221 M visited vertices). Every bound through these sources is a triangle
+/// inequality, valid for any set of vertices; the lower bounds and the measurements through
+/// the line keep to the sides of the self-symmetric vertices ([`Halves::side`]).
+fn line_sources(mesh: &TriMesh, partner: &[u32], halves: &Halves) -> Vec<Source> {
+    let seam = halves.masks.is_none();
+    (0..partner.len() as u32)
+        .filter(|&i| {
+            let p = partner[i as usize];
+            p == i || (seam && mesh.vertex_neighbors(i).contains(&p))
+        })
+        .map(Source::at)
         .collect()
 }
 
