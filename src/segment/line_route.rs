@@ -162,6 +162,49 @@ impl LineRoute {
         })
     }
 
+    /// D(i, j) for a pair the line does not separate, with one front from i stopped at j:
+    /// pruned to the ellipse-like region D(i, u) + |u − x_j| − h(u) < c around the shortest
+    /// paths, c the pair's upper bound from the line front ([`LineRoute::set_upper`]), and
+    /// taken when its value V has V(1 + s) < c (s: the pruning slack); otherwise (no bound,
+    /// or a value too close to it, where the pruning may have cut the path) the unpruned front,
+    /// which may stop at `cap` (`+inf` then means a distance above the cap). Like the
+    /// measurement through the line, the pruned front runs uncapped and depends on the line
+    /// front only, so the naive reference runs the same fronts. Returns the distance and
+    /// whether it is the pruned front's (whose values in `ws` may then exceed the distances
+    /// near the edge of its region). Cost: the region around the paths from i to j instead
+    /// of a disc of radius D(i, j).
+    pub fn direct(
+        &self,
+        (i, j): (u32, u32),
+        cap: f64,
+        marcher: &mut Marcher,
+        base: &FmmOptions,
+        ws: &mut Workspace,
+    ) -> Result<(f64, bool), GeodesicError> {
+        let budget = self.upper[i as usize].min(self.upper[j as usize]);
+        if budget.is_finite() && self.line_distance.is_some() {
+            let pruned = FmmOptions {
+                prune: Some(Prune {
+                    remaining: Remaining::EuclideanTo {
+                        point: marcher.mesh.positions()[j as usize],
+                        slack: &self.margin,
+                    },
+                    budget,
+                }),
+                ..*base
+            };
+            let d = marcher.point_to_point(i, j, &pruned, ws)?;
+            if d * (1.0 + PRUNE_SLACK) < budget {
+                return Ok((d, true));
+            }
+        }
+        let capped = FmmOptions {
+            max_distance: cap,
+            ..*base
+        };
+        Ok((marcher.point_to_point(i, j, &capped, ws)?, false))
+    }
+
     /// The fronts from i and j (run at once), each confined to its side and the line, pruned
     /// with its budget and capped; the least sum of their values over the line vertices, and the
     /// first line vertex where it is reached ([`NONE`] when none is).

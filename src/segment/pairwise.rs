@@ -115,6 +115,8 @@ struct Slot {
     dl: f64,
     /// Whether D(i, i') is measured through the symmetry line ([`LineRoute`]).
     through_line: bool,
+    /// Whether the front from i was pruned ([`LineRoute::direct`]).
+    pruned: bool,
     ws: Workspace,
     /// The front from i' of a pair measured through the line.
     ws2: Workspace,
@@ -129,6 +131,7 @@ impl Slot {
             j: 0,
             dl: 0.0,
             through_line: false,
+            pruned: false,
             ws: Workspace::new(n),
             ws2: Workspace::new(n),
             stats: FrontStats::default(),
@@ -159,11 +162,21 @@ impl Slot {
                 route.distance(pair, cap, marcher, base, (&mut self.ws, &mut self.ws2))?
             }
             None => {
-                let capped = FmmOptions {
-                    max_distance: cap,
-                    ..*base
+                let pair = (self.i, self.j);
+                let (a, pruned) = match route {
+                    Some(route) => route.direct(pair, cap, marcher, base, &mut self.ws)?,
+                    None => {
+                        let capped = FmmOptions {
+                            max_distance: cap,
+                            ..*base
+                        };
+                        (
+                            marcher.point_to_point(pair.0, pair.1, &capped, &mut self.ws)?,
+                            false,
+                        )
+                    }
                 };
-                let a = marcher.point_to_point(self.i, self.j, &capped, &mut self.ws)?;
+                self.pruned = pruned;
                 (a, NONE)
             }
         };
@@ -652,6 +665,7 @@ impl<'a> Pairwise<'a> {
         }
         let slot = &mut self.slots[k];
         (slot.i, slot.j, slot.dl, slot.through_line) = (i, j, dl, through_line);
+        slot.pruned = false;
     }
 
     /// Records that D̃0 ≥ dl; with an unbounded front an unreached partner means D̃0 = +inf
@@ -667,8 +681,11 @@ impl<'a> Pairwise<'a> {
     }
 
     /// Bounds D̃0 at the vertices k reached, with their partner k', by the front of slot
-    /// `slot` (distances a = D(i, ·)): |a(k') − a(k)| ≤ D(k, k') ≤ a(k) + a(k').
+    /// `slot` (distances a = D(i, ·)): |a(k') − a(k)| ≤ D(k, k') ≤ a(k) + a(k'). A pruned
+    /// front's values may exceed the distances near the edge of its region, so it gives the
+    /// upper bounds only.
     fn propagate(&mut self, slot: usize) {
+        let pruned = self.slots[slot].pruned;
         let ws = std::mem::take(&mut self.slots[slot].ws);
         let a = ws.distances();
         for &k in ws.frozen() {
@@ -680,6 +697,9 @@ impl<'a> Pairwise<'a> {
             let up = SQRT_2 * (a[k] + a[kp]) * (1.0 + RELATIVE_SLACK) + self.slack + coarse;
             let down = SQRT_2 * (a[kp] - a[k]).abs() * (1.0 - RELATIVE_SLACK) - self.slack - coarse;
             self.lower_upper(k, kp, up);
+            if pruned {
+                continue;
+            }
             for v in [k, kp] {
                 if down <= self.hi[v] {
                     self.lo[v] = self.lo[v].max(down);
