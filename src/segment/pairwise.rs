@@ -208,9 +208,9 @@ pub(crate) struct Pairwise<'a> {
     demand: Vec<(u32, u32)>,
     /// Line vertices a landmark front has run from (each runs once).
     landmarks: Vec<u32>,
-    /// Line vertices where exact measurements through the line crossed it, with the
-    /// vertices those measurements visited ([`Pairwise::crossing_spent`]).
-    crossings: Vec<(u32, usize)>,
+    /// Line vertices near which pairwise measurements ran, with the vertices those
+    /// measurements visited ([`Pairwise::spent_near`]).
+    spent: Vec<(u32, usize)>,
     /// Pairs separated by the symmetry line are measured through it; `None` until the line
     /// front has run (fast mode) or the naive reference starts, and when there is no line.
     route: Option<LineRoute>,
@@ -259,7 +259,7 @@ impl<'a> Pairwise<'a> {
             line_reach,
             nearest_line: Vec::new(),
             demand: Vec::new(),
-            crossings: Vec::new(),
+            spent: Vec::new(),
             landmarks: Vec::new(),
             route: None,
             ceiling: f64::INFINITY,
@@ -331,10 +331,12 @@ impl<'a> Pairwise<'a> {
 
     /// Before candidate `i` gets a front of its own, tries to bound D̃0 more cheaply: the
     /// first call runs the front from the symmetry line (`Pairwise::bound_through_line`);
-    /// later calls run the landmark front from the line vertex p nearest to i when the
-    /// [`LANDMARK_DEMAND`]-th candidate near p needs a front, once per line vertex. Returns
-    /// whether a front was run (the bounds may have changed), so that the caller requeues i
-    /// instead of resolving it.
+    /// later calls, for a pair the line separates, run the landmark front from the line
+    /// vertex p nearest to i when the [`LANDMARK_DEMAND`]-th such candidate near p needs a
+    /// front, once per line vertex. (Pairs it does not separate are measured by pruned
+    /// fronts, often far cheaper than a landmark: their landmarks follow the rent-or-buy
+    /// rule instead, [`Pairwise::spent_near`].) Returns whether a front was run (the bounds
+    /// may have changed), so that the caller requeues i instead of resolving it.
     pub fn refine(
         &mut self,
         i: u32,
@@ -345,7 +347,9 @@ impl<'a> Pairwise<'a> {
             return Ok(true);
         }
         let p = self.nearest_line[i as usize];
-        if p == NONE {
+        let j = self.partner[i as usize];
+        let separated = self.route.as_ref().is_some_and(|r| r.separates(i, j));
+        if p == NONE || !separated {
             return Ok(false);
         }
         if self.demand_at(p) != LANDMARK_DEMAND {
@@ -355,23 +359,27 @@ impl<'a> Pairwise<'a> {
         Ok(true)
     }
 
-    /// Adds `visited` (the vertices visited by an exact measurement through the line that
-    /// crossed it at `p`) to what such measurements have cost at p; returns true once, when
-    /// that reaches the cost of a landmark front from p (#V): pay for fronts of one's own
-    /// until they have cost as much as the landmark that would bound all the pairs crossing
-    /// there, then run it (the rent-or-buy rule, within twice the cost of the better choice
-    /// in hindsight).
-    fn crossing_spent(&mut self, p: u32, visited: usize) -> bool {
+    /// Adds `visited` (the vertices visited by a pairwise measurement near the line vertex
+    /// `p`: where a measurement through the line crossed it, or the line vertex nearest to a
+    /// candidate the line does not separate from its partner) to what such measurements have
+    /// cost at p; returns true once, when that reaches the cost of a landmark front from p
+    /// (#V): pay for fronts of one's own until they have cost as much as the landmark that
+    /// would bound all the pairs there, then run it (the rent-or-buy rule, within twice the
+    /// cost of the better choice in hindsight). (For the pairs not separated, a landmark at
+    /// the third candidate near p that needed a front, as for the separated ones, ran 16
+    /// landmarks on a 490k-vertex grid mirrored between two columns, each costing more than
+    /// the pruned fronts it spared: 4.5M pairwise visits against 3.7M.)
+    fn spent_near(&mut self, p: u32, visited: usize) -> bool {
         if p == NONE {
             return false;
         }
         let n = self.partner.len();
-        let spent = match self.crossings.iter_mut().find(|(v, _)| *v == p) {
+        let spent = match self.spent.iter_mut().find(|(v, _)| *v == p) {
             Some((_, c)) => c,
             None => {
-                self.crossings.push((p, 0));
-                let last = self.crossings.len() - 1;
-                &mut self.crossings[last].1
+                self.spent.push((p, 0));
+                let last = self.spent.len() - 1;
+                &mut self.spent[last].1
             }
         };
         let before = *spent;
@@ -632,17 +640,25 @@ impl<'a> Pairwise<'a> {
             marcher.stats.add(slot.stats);
             let (i, j, dl, through_line) = (slot.i, slot.j, slot.dl, slot.through_line);
             let slot_visited = slot.stats.visited;
+            let near = self.nearest_line.get(i as usize).copied().unwrap_or(NONE);
             let criterion = match slot.outcome.clone() {
                 Err(e) => return Err(e),
-                Ok(Outcome::Abandoned) => self.abandon(i, j, dl),
+                Ok(Outcome::Abandoned) => {
+                    if !through_line && self.spent_near(near, slot_visited) {
+                        landmarks.push(near);
+                    }
+                    self.abandon(i, j, dl)
+                }
                 Ok(Outcome::Exact(a, crossing)) => {
                     let d0 = SQRT_2 * a;
                     self.set_exact(i, j, d0);
                     self.stats.exact += 1;
+                    let at = if through_line { crossing } else { near };
                     if !through_line {
                         self.propagate(k);
-                    } else if self.crossing_spent(crossing, slot_visited) {
-                        landmarks.push(crossing);
+                    }
+                    if self.spent_near(at, slot_visited) {
+                        landmarks.push(at);
                     }
                     d0.min(dl)
                 }
