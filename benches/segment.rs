@@ -4,8 +4,12 @@
 //! and the naive reference sampling (`FpsMode::Naive`, full maps and every pairwise distance).
 //! Prints Markdown tables.
 //!
+//! Also a generated 490,000-vertex grid mirrored between two columns of vertices
+//! (`shapes::mirrored_bumps`), a symmetry with no self-symmetric vertex, fast mode only.
+//!
 //! Run with `cargo bench --bench segment`. `MESHPATCH_BENCH_NO_NAIVE=1` skips the naive runs
-//! (minutes); `MESHPATCH_BENCH_NAIVE=horse0` runs the naive reference on that mesh only.
+//! (minutes); `MESHPATCH_BENCH_NAIVE=horse0` runs the naive reference on that mesh only;
+//! `MESHPATCH_BENCH_NO_GENERATED=1` skips the generated grid.
 
 use meshpatch::geodesic::{fast_marching, FmmGeometry, FmmOptions, Source, Workspace};
 use meshpatch::mesh::io::read_mesh;
@@ -28,7 +32,14 @@ fn shared(rel: &str) -> Option<PathBuf> {
     p.exists().then_some(p)
 }
 
+/// A TOSCA mesh (`tosca/NAME`) with its map, or a generated one: `generated/bumps700`, a
+/// 490,000-vertex grid mirrored between two columns (no self-symmetric vertex).
 fn load(name: &str) -> Option<(TriMesh, Vec<u32>)> {
+    if name == "generated/bumps700" {
+        let s = meshpatch::shapes::mirrored_bumps(699);
+        return Some((s.mesh, s.symmetry));
+    }
+    let name = name.strip_prefix("tosca/")?;
     let mesh = read_mesh(&shared(&format!("tosca/{name}.off"))?).ok()?.mesh;
     let sym = shared(&format!("tosca/{name}.sym.txt"))?;
     let map = read_symmetry_for(&sym, false, &mesh).ok()?;
@@ -133,7 +144,7 @@ fn print_tables(rows: &[Row]) {
     for r in rows {
         let s: Vec<String> = r.stages.iter().map(|t| format!("{t:.1}")).collect();
         println!(
-            "| tosca/{} | {} | {:.1} | {} | {:.2} | {:.1} | {:.1} | {:.2} | {:.1} |",
+            "| {} | {} | {:.1} | {} | {:.2} | {:.1} | {:.1} | {:.2} | {:.1} |",
             r.name,
             r.n,
             r.total.0,
@@ -152,7 +163,7 @@ fn print_tables(rows: &[Row]) {
         let st = &r.seg.sampling.stats;
         let g = &r.seg.grown.stats;
         println!(
-            "| tosca/{} | {} | {} | {} | {} | {} / {} / {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} / {} / {} | {} | {} |",
             r.name,
             st.sampling.fronts,
             st.sampling.visited,
@@ -171,7 +182,7 @@ fn print_tables(rows: &[Row]) {
     for r in rows {
         let Some((ns, nt)) = r.naive else { continue };
         println!(
-            "| tosca/{} | {:.0} | {:.1} | {:.0}× | {:.0} | {:.1} | {:.0}× |",
+            "| {} | {:.0} | {:.1} | {:.0}× | {:.0} | {:.1} | {:.0}× |",
             r.name,
             ns,
             r.stages[1],
@@ -186,13 +197,23 @@ fn print_tables(rows: &[Row]) {
 fn main() {
     let skip_naive = std::env::var_os("MESHPATCH_BENCH_NO_NAIVE").is_some();
     let naive_only = std::env::var("MESHPATCH_BENCH_NAIVE").ok();
-    let rows: Vec<Row> = ["horse0", "cat0"]
+    let generated = std::env::var_os("MESHPATCH_BENCH_NO_GENERATED").is_none();
+    let mut names = vec!["tosca/horse0", "tosca/cat0"];
+    if generated {
+        names.push("generated/bumps700");
+    }
+    let rows: Vec<Row> = names
         .iter()
         .filter_map(|&name| {
-            let naive = !skip_naive && naive_only.as_deref().is_none_or(|n| n == name);
+            // The naive reference on the generated grid would take hours: only on request.
+            let default = name.starts_with("tosca/");
+            let naive = !skip_naive
+                && naive_only
+                    .as_deref()
+                    .map_or(default, |n| name.ends_with(&format!("/{n}")));
             let row = measure(name, naive);
             if row.is_none() {
-                eprintln!("segment bench: tosca/{name} not found, skipped");
+                eprintln!("segment bench: {name} not found, skipped");
             }
             row
         })

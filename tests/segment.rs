@@ -147,21 +147,11 @@ fn naive_and_fast_agree_on_a_posed_dog() {
 /// few pairwise distances exactly (255 without the seam bounds, fewer than 40 with them).
 #[test]
 fn a_mirror_between_vertices_is_bounded_through_the_seam() {
-    let n = 59; // cells per row: 60 columns of vertices, the mirror between columns 29 and 30
-    let flat = shapes::grid_plane(n, n, 2.0, 2.0);
-    let positions: Vec<[f64; 3]> = flat
-        .positions()
-        .iter()
-        .map(|&[x, y, _]| {
-            let (u, v) = ((x - 1.0).abs() - 0.4, y - 1.0);
-            [x, y, 0.2 * (-8.0 * (u * u + v * v)).exp()]
-        })
-        .collect();
-    let mesh = TriMesh::new(positions, flat.triangles().to_vec()).expect("valid grid");
-    let row = n as u32 + 1;
-    let partner: Vec<u32> = (0..mesh.n_vertices() as u32)
-        .map(|v| (v / row) * row + (n as u32 - v % row))
-        .collect();
+    // 59 cells per row: 60 columns of vertices, the mirror between columns 29 and 30.
+    let shapes::SymmetricShape {
+        mesh,
+        symmetry: partner,
+    } = shapes::mirrored_bumps(59);
     assert!(partner.iter().enumerate().all(|(v, &p)| p as usize != v));
     assert_modes_agree(&mesh, &partner, 100, Vec::new(), 0);
     let geom = FmmGeometry::new(&mesh);

@@ -6,16 +6,20 @@
 //!
 //! - [`grid_plane`], [`icosphere`]: simple primitives (`primitives.rs`).
 //! - [`torus`]: a closed genus-1 surface (`torus.rs`).
+//! - [`mirrored_bumps`]: a lifted grid mirrored between two columns of vertices, a symmetry
+//!   with no self-symmetric vertex (`bumps.rs`).
 //! - [`creature`], [`posed_creature`]: a smooth four-legged animal with an exact bilateral
 //!   symmetry map, and non-rigid poses of it (`creature.rs`, `pose.rs`), built by Catmull–Clark
 //!   subdivision of a symmetric voxel model (`catmull_clark.rs`).
 
+mod bumps;
 mod catmull_clark;
 mod creature;
 mod pose;
 mod primitives;
 mod torus;
 
+pub use bumps::mirrored_bumps;
 pub use creature::{creature, SymmetricShape, CREATURE_DEFAULT_RESOLUTION};
 pub use pose::posed_creature;
 pub use primitives::{grid_plane, icosphere};
