@@ -8,8 +8,13 @@
 //! members of the pair. When the symmetry line L separates i from i' (different components of
 //! the mesh without L), D(i, i') is measured through the line, min over p ∈ L of
 //! D(i, p) + D(p, i'), with two fronts pruned towards the line (`super::line_route`);
-//! otherwise with one front from the smaller index to the larger. The naive reference measures
-//! it with the same fronts, uncapped.
+//! otherwise with one front from the smaller index to the larger, pruned towards the larger
+//! when the line front bounds their distance (`LineRoute::direct`). The naive reference
+//! measures it with the same fronts, uncapped.
+//!
+//! Without self-symmetric vertices that split the mesh into two mirror halves (a mirror plane
+//! between the vertices, a line with gaps), the line fronts below also start from the seam,
+//! the vertices joined to their partner by an edge (`line_sources`).
 //!
 //! Beyond the paper, the selection (eq 5) is steered by bounds of D̃0 so that most
 //! candidates need no front of their own:
@@ -22,10 +27,11 @@
 //! - through landmarks: a full front from a line vertex p gives D(k, k') ≤ D(p, k) + D(p, k')
 //!   for every k, nearly tight wherever the shortest path from k to k' crosses the line near p
 //!   (`Pairwise::refine` runs one for the line vertex nearest to a candidate that would
-//!   otherwise need its own front, and `Pairwise::exact_criteria` one at a line vertex
-//!   where exact measurements through the line crossed, once they have visited as many
-//!   vertices as the landmark front costs: on posed meshes the crossing point of a pair's
-//!   shortest path is often far from the line vertices nearest to its members);
+//!   otherwise need its own front through the line, and `Pairwise::exact_criteria` one at a
+//!   line vertex where exact measurements through the line crossed, or near which pairs the
+//!   line does not separate were measured, once they have visited as many vertices as the
+//!   landmark front costs: on posed meshes the crossing point of a pair's shortest path is
+//!   often far from the line vertices nearest to its members);
 //! - from each exact front from i (distances a = D(i, ·)): |a(k') − a(k)| ≤ D(k, k') ≤
 //!   a(k) + a(k') at the vertices it reached.
 //!
@@ -225,8 +231,9 @@ impl<'a> Pairwise<'a> {
     /// Self-symmetric vertices get D̃0 = +inf exactly (eq 4); the others start from the
     /// Euclidean lower bound. `halves`: the sides of the symmetry line of the same map.
     /// `margins`: #V, the fast-marching margin h (twice the longest edge around each vertex,
-    /// [`crate::geodesic::FmmGeometry::margins`]). `mean_edge` (mesh units) sets the absolute slack of
-    /// the bounds; `line_reach` (mesh units) caps the fronts that link line vertices.
+    /// [`crate::geodesic::FmmGeometry::margins`]). `mean_edge` (mesh units) sets the
+    /// absolute slack of the bounds; `line_reach` (mesh units) caps the fronts that link line
+    /// vertices.
     /// `batch`: how many candidates [`Pairwise::exact_criteria`] resolves at once (in
     /// parallel).
     pub fn new(
