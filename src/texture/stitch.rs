@@ -452,6 +452,25 @@ mod tests {
     use super::*;
     use crate::texture::selection::select_views;
 
+    /// Runs `f` on the stitching inputs of `mesh`, `samples` and `patches`: the views selected
+    /// per patch ([`select_views`]) and the mesh's Poisson system.
+    fn with_inputs<R>(
+        mesh: &TriMesh,
+        samples: &[ViewSamples],
+        patches: &IndexSets,
+        f: impl FnOnce(&StitchInputs) -> R,
+    ) -> R {
+        let selection = select_views(samples, patches);
+        let poisson = ScreenedPoisson::new(mesh);
+        f(&StitchInputs {
+            mesh,
+            samples,
+            patches,
+            selection: &selection,
+            poisson: &poisson,
+        })
+    }
+
     #[test]
     fn face_gradient_rules_on_two_overlapping_patches() {
         // Face 0 = (0, 1, 2) on the unit right triangle. View 0's red is x there (∇ = (1, 0, 0)),
@@ -484,25 +503,21 @@ mod tests {
             2,
             vec![(0, 0), (0, 1), (0, 2), (0, 3), (1, 0), (1, 1), (1, 2)],
         );
-        let selection = select_views(&samples, &patches);
-        assert_eq!(selection.order(0), &[1, 0]);
-        assert_eq!(selection.order(1), &[0, 1]);
-        let poisson = ScreenedPoisson::new(&mesh);
-        let inputs = StitchInputs {
-            mesh: &mesh,
-            samples: &samples,
-            patches: &patches,
-            selection: &selection,
-            poisson: &poisson,
-        };
+        let [least, mean, agreed] = with_inputs(&mesh, &samples, &patches, |inputs| {
+            assert_eq!(inputs.selection.order(0), &[1, 0]);
+            assert_eq!(inputs.selection.order(1), &[0, 1]);
+            [
+                GradientRule::LeastAngle,
+                GradientRule::Mean,
+                GradientRule::Agreed,
+            ]
+            .map(|rule| patch_gradients(inputs, rule))
+        });
         let close = |a: [f64; 3], b: [f64; 3]| (0..3).all(|d| (a[d] - b[d]).abs() < 1e-12);
-        let least = patch_gradients(&inputs, GradientRule::LeastAngle);
         assert!(close(least[0][0], [1.0, 0.0, 0.0]), "{:?}", least[0]);
-        let mean = patch_gradients(&inputs, GradientRule::Mean);
         assert!(close(mean[0][0], [0.5, 0.5, 0.0]), "{:?}", mean[0]);
         assert!(close(mean[0][1], [0.0; 3]));
         // Agreed: |ḡ|² = 0.5, mean |g|² = 1, s² = 0.5 → w = ½; green and blue stay zero.
-        let agreed = patch_gradients(&inputs, GradientRule::Agreed);
         assert!(close(agreed[0][0], [0.25, 0.25, 0.0]), "{:?}", agreed[0]);
         assert!(close(agreed[0][1], [0.0; 3]) && close(agreed[1][0], [0.0, 1.0, 0.0]));
         // Face 1 = (1, 3, 2) lies only in patch 0 (view 1): red y, both rules agree.
@@ -522,18 +537,11 @@ mod tests {
             observed: vec![true; 3],
         }];
         let patches = IndexSets::from_pairs(1, vec![(0, 0), (0, 1), (0, 2)]);
-        let selection = select_views(&samples, &patches);
-        let poisson = ScreenedPoisson::new(&mesh);
-        let inputs = StitchInputs {
-            mesh: &mesh,
-            samples: &samples,
-            patches: &patches,
-            selection: &selection,
-            poisson: &poisson,
-        };
         // Valid options: one constant view, so the blend reproduces its colour.
-        let ok = stitch(&inputs, Method::PatchPoisson, &StitchOptions::default())
-            .expect("default options are valid");
+        let ok = with_inputs(&mesh, &samples, &patches, |inputs| {
+            stitch(inputs, Method::PatchPoisson, &StitchOptions::default())
+        })
+        .expect("default options are valid");
         for c in &ok.colors {
             assert!(
                 (0..3).all(|d| (c[d] - samples[0].colors[0][d]).abs() < 1e-4),
@@ -579,7 +587,9 @@ mod tests {
             assert_eq!(opts.check().unwrap_err().to_string(), want);
             // Every method refuses them, not only those that blend.
             for method in Method::ALL {
-                let e = stitch(&inputs, method, &opts).unwrap_err();
+                let e = with_inputs(&mesh, &samples, &patches, |inputs| {
+                    stitch(inputs, method, &opts).unwrap_err()
+                });
                 assert_eq!(e.to_string(), want, "{method:?}");
             }
         }
