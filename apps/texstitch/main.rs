@@ -11,34 +11,22 @@
 mod args;
 #[path = "../common/mod.rs"]
 mod common;
+mod evaluate;
+mod render;
+mod stitch;
 
-use anyhow::{bail, Context, Result};
-use args::{options, Cli, Command, Common, EvaluateArgs, RenderArgs, StitchArgs};
+use args::{Cli, Command};
 use clap::Parser;
-use meshpatch::mesh::io::read_mesh;
-use meshpatch::synthesis::database::corner_uvs;
-use meshpatch::texture::cameras::check_in_front;
-use meshpatch::texture::outputs::{scene_view_files, stitch_files as output_files};
-use meshpatch::texture::outputs::{AtlasFormat, OutputInputs};
-use meshpatch::texture::report::{held_out_table, report_json, score_methods, scores_table};
-use meshpatch::texture::synthetic::{
-    builtin_scene, check_scene_size, synthetic_scene, SurfaceTexture,
-};
-use meshpatch::texture::{
-    prepare, read_views, Method, PipelineOptions, Prepared, ViewImage, ViewSpec,
-};
-use meshpatch::timings::Timings;
-use rayon::prelude::*;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Some(Command::RenderViews(a)) => render_views(a),
-        Some(Command::Evaluate(a)) => evaluate(a),
+        Some(Command::RenderViews(a)) => render::render_views(a),
+        Some(Command::Evaluate(a)) => evaluate::evaluate(a),
         None => match (&cli.stitch.mesh, &cli.stitch.cameras) {
-            (None, None) => builtin(&cli.stitch.common),
-            (Some(_), Some(_)) => stitch_files(cli.stitch),
+            (None, None) => stitch::builtin(&cli.stitch.common),
+            (Some(_), Some(_)) => stitch::stitch_files(cli.stitch),
             _ => Err(anyhow::anyhow!(
                 "give both MESH and CAMERAS, or neither for the built-in scene"
             )),
@@ -51,224 +39,4 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
-}
-
-/// Reads the views and their images, leaving out `exclude`; returns all views (for
-/// `--render-view`) and the indices of those kept.
-fn load_views(
-    path: &std::path::Path,
-    exclude: &[String],
-    timings: &mut Timings,
-) -> Result<(Vec<ViewSpec>, Vec<ViewImage>, Vec<usize>)> {
-    let views = timings.time("cameras", || read_views(path))?;
-    for name in exclude {
-        if !views.iter().any(|v| &v.name == name) {
-            bail!("--exclude: no view named '{name}' in {}", path.display());
-        }
-    }
-    let images = timings.time("images", || {
-        views
-            .par_iter()
-            .map(ViewImage::load)
-            .collect::<Result<Vec<_>, _>>()
-    })?;
-    let kept = (0..views.len())
-        .filter(|&k| !exclude.contains(&views[k].name))
-        .collect();
-    Ok((views, images, kept))
-}
-
-fn run_prepare(
-    mesh: &meshpatch::TriMesh,
-    views: &[ViewSpec],
-    images: &[ViewImage],
-    kept: &[usize],
-    opts: &PipelineOptions,
-) -> Result<Prepared> {
-    let cams: Vec<_> = kept.iter().map(|&k| views[k].camera).collect();
-    let imgs: Vec<_> = kept.iter().map(|&k| images[k].clone()).collect();
-    let bar = common::segment_progress_bar(0);
-    let prepared = prepare(mesh, &cams, &imgs, opts, &|p| {
-        common::show_segment_progress(&bar, p)
-    });
-    bar.finish_and_clear();
-    Ok(prepared?)
-}
-
-fn stitch_files(args: StitchArgs) -> Result<()> {
-    let (Some(mesh_path), Some(cam_path)) = (&args.mesh, &args.cameras) else {
-        bail!("give both MESH and CAMERAS");
-    };
-    let out_dir = args
-        .output
-        .clone()
-        .context("-o OUTDIR is required when stitching files")?;
-    // Checked before any input is read.
-    let (popts, sopts) = options(&args.common)?;
-    let mut timings = Timings::new();
-    let loaded = timings.time("load", || read_mesh(mesh_path))?;
-    common::print_warnings(&mesh_path.display().to_string(), &loaded);
-    let mesh = &loaded.mesh;
-    let (views, images, kept) = load_views(cam_path, &args.common.exclude, &mut timings)?;
-    if kept.is_empty() {
-        bail!("every view is excluded");
-    }
-    let (lo, hi) = mesh.bounding_box();
-    check_in_front(&views, lo, hi)?;
-    for name in &args.render_view {
-        if !views.iter().any(|v| &v.name == name) {
-            bail!("--render-view: no view named '{name}'");
-        }
-    }
-    let prepared = run_prepare(mesh, &views, &images, &kept, &popts)?;
-    for (stage, s) in prepared.timings.stages() {
-        timings.add(stage, *s);
-    }
-    let result = timings.time("stitch", || prepared.stitch(mesh, args.method, &sopts))?;
-    if let (Some(solves), Some(solver)) = (&result.solves, result.solver) {
-        for (ch, r) in ["R", "G", "B"].iter().zip(solves) {
-            eprintln!(
-                "texstitch: {} {ch}: {} iterations, relative residual {:.2e}{}",
-                solver.name(),
-                r.iterations,
-                r.relative_residual,
-                if r.converged { "" } else { " (not converged)" }
-            );
-        }
-    }
-    let uvs = corner_uvs(mesh, &loaded.attributes);
-    let out = timings.time("outputs", || {
-        output_files(&OutputInputs {
-            mesh,
-            corner_uvs: uvs.as_deref(),
-            views: &views,
-            images: &images,
-            kept: &kept,
-            prepared: &prepared,
-            result: &result,
-            render_views: &args.render_view,
-            atlas: if args.atlas_format == "exr" {
-                AtlasFormat::Exr
-            } else {
-                AtlasFormat::Png
-            },
-        })
-    })?;
-    for (name, p) in &out.render_psnr {
-        eprintln!(
-            "texstitch: render into {name}: PSNR {p:.2} dB inside the silhouette (and valid pixels)"
-        );
-    }
-    let total: f64 = timings.stages().iter().map(|(_, s)| s).sum();
-    timings.add("total", total);
-    let report = report_json(
-        &views,
-        &kept,
-        &prepared,
-        &result,
-        args.method,
-        &timings,
-        &out.render_psnr,
-    );
-    std::fs::create_dir_all(&out_dir)
-        .with_context(|| format!("cannot create {}", out_dir.display()))?;
-    for (name, bytes) in out
-        .files
-        .iter()
-        .chain(std::iter::once(&("report.json".to_string(), report)))
-    {
-        common::write_output(&out_dir.join(name), bytes)?;
-    }
-    print_stages(&timings);
-    common::report_timings(args.common.timings, &timings);
-    Ok(())
-}
-
-fn print_stages(t: &Timings) {
-    let parts: Vec<String> = t
-        .stages()
-        .iter()
-        .map(|(s, v)| format!("{s} {v:.3} s"))
-        .collect();
-    eprintln!("texstitch: {}", parts.join(", "));
-}
-
-fn builtin(c: &Common) -> Result<()> {
-    // Checked before the scene is rendered.
-    let (popts, sopts) = options(c)?;
-    eprintln!(
-        "texstitch: no input given, running the built-in synthetic scene (creature, 8 views)"
-    );
-    let mut timings = Timings::new();
-    let scene = timings.time("render", builtin_scene)?;
-    let bar = common::segment_progress_bar(0);
-    let prepared = prepare(&scene.mesh, &scene.cameras, &scene.images, &popts, &|p| {
-        common::show_segment_progress(&bar, p)
-    });
-    bar.finish_and_clear();
-    let prepared = prepared?;
-    for (stage, s) in prepared.timings.stages() {
-        timings.add(stage, *s);
-    }
-    let scores = score_methods(&prepared, &scene, &Method::ALL, &sopts, &mut timings)?;
-    print!("{}", scores_table(&scores));
-    print_stages(&timings);
-    common::report_timings(c.timings, &timings);
-    Ok(())
-}
-
-fn render_views(a: RenderArgs) -> Result<()> {
-    // Checked before the work, not only when the views are allocated.
-    check_scene_size(a.views, a.size, a.size).context("--views/--size")?;
-    let loaded = read_mesh(&a.mesh)?;
-    let Some(corner_uvs) = corner_uvs(&loaded.mesh, &loaded.attributes) else {
-        bail!("{}: the mesh has no texture coordinates", a.mesh.display());
-    };
-    let image =
-        image::open(&a.texture).with_context(|| format!("cannot read {}", a.texture.display()))?;
-    let texture = SurfaceTexture::Image {
-        image: ViewImage::from_rgb8(&image.to_rgb8()),
-        corner_uvs,
-    };
-    let scene = synthetic_scene(loaded.mesh, &texture, a.views, a.size, a.size, a.seed)?;
-    let files = scene_view_files(&scene, &a.output)?;
-    std::fs::create_dir_all(&a.output)
-        .with_context(|| format!("cannot create {}", a.output.display()))?;
-    for (name, bytes) in &files {
-        common::write_output(&a.output.join(name), bytes)?;
-    }
-    eprintln!(
-        "texstitch: wrote {} views and cameras.json to {}",
-        scene.images.len(),
-        a.output.display()
-    );
-    Ok(())
-}
-
-fn evaluate(a: EvaluateArgs) -> Result<()> {
-    // Checked before any input is read.
-    let (popts, sopts) = options(&a.common)?;
-    let mut timings = Timings::new();
-    let loaded = timings.time("load", || read_mesh(&a.mesh))?;
-    let mesh = &loaded.mesh;
-    let (views, images, kept) = load_views(&a.cameras, &a.common.exclude, &mut timings)?;
-    let (lo, hi) = mesh.bounding_box();
-    check_in_front(&views, lo, hi)?;
-    let mut held = Vec::new();
-    for name in &a.held_out {
-        match kept.iter().position(|&k| &views[k].name == name) {
-            Some(i) => held.push(i),
-            None => bail!("--held-out: no (kept) view named '{name}'"),
-        }
-    }
-    let prepared = run_prepare(mesh, &views, &images, &kept, &popts)?;
-    let cams: Vec<_> = kept.iter().map(|&k| views[k].camera).collect();
-    let imgs: Vec<_> = kept.iter().map(|&k| images[k].clone()).collect();
-    let scores = timings.time("evaluate", || {
-        prepared.leave_one_out(mesh, &cams, &imgs, &held, &Method::ALL, &sopts)
-    })?;
-    let names: Vec<String> = held.iter().map(|&h| views[kept[h]].name.clone()).collect();
-    print!("{}", held_out_table(&names, &held, &scores, &Method::ALL));
-    common::report_timings(a.common.timings, &timings);
-    Ok(())
 }

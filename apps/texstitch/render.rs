@@ -1,0 +1,40 @@
+//! `texstitch render-views`: perturbed views of a textured mesh and their `cameras.json`.
+
+use crate::args::RenderArgs;
+use crate::common;
+use anyhow::{bail, Context, Result};
+use meshpatch::mesh::io::read_mesh;
+use meshpatch::synthesis::database::corner_uvs;
+use meshpatch::texture::outputs::scene_view_files;
+use meshpatch::texture::synthetic::{check_scene_size, synthetic_scene, SurfaceTexture};
+use meshpatch::texture::ViewImage;
+
+/// `texstitch render-views`: renders perturbed views of the textured mesh and writes them
+/// with their `cameras.json`.
+pub(crate) fn render_views(a: RenderArgs) -> Result<()> {
+    // Checked before the work, not only when the views are allocated.
+    check_scene_size(a.views, a.size, a.size).context("--views/--size")?;
+    let loaded = read_mesh(&a.mesh)?;
+    let Some(corner_uvs) = corner_uvs(&loaded.mesh, &loaded.attributes) else {
+        bail!("{}: the mesh has no texture coordinates", a.mesh.display());
+    };
+    let image =
+        image::open(&a.texture).with_context(|| format!("cannot read {}", a.texture.display()))?;
+    let texture = SurfaceTexture::Image {
+        image: ViewImage::from_rgb8(&image.to_rgb8()),
+        corner_uvs,
+    };
+    let scene = synthetic_scene(loaded.mesh, &texture, a.views, a.size, a.size, a.seed)?;
+    let files = scene_view_files(&scene, &a.output)?;
+    std::fs::create_dir_all(&a.output)
+        .with_context(|| format!("cannot create {}", a.output.display()))?;
+    for (name, bytes) in &files {
+        common::write_output(&a.output.join(name), bytes)?;
+    }
+    eprintln!(
+        "texstitch: wrote {} views and cameras.json to {}",
+        scene.images.len(),
+        a.output.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,153 @@
+//! `texsynth DBDIR ...` and the built-in run: load or build the database, synthesize a
+//! symmetric texture for the target (`meshpatch::synthesis`), write the outputs.
+
+use crate::args::{synth_options, SynthArgs};
+use crate::common;
+use crate::common::Mirror;
+use crate::database::{build_database, derive};
+use anyhow::{bail, Context, Result};
+use meshpatch::mesh::io::parse_mesh;
+use meshpatch::symmetry::{read_symmetry_for, SymmetryMap};
+use meshpatch::synthesis::outputs::{random_target, synthesis_files, SynthesisOutputs};
+use meshpatch::synthesis::{evaluate, load_database, synthesize, Database, Texture};
+use meshpatch::timings::Timings;
+use meshpatch::TriMesh;
+use std::path::Path;
+
+/// The symmetry map: --sym, --mirror, DBDIR/symmetry.txt, or the identity.
+fn symmetry(args: &SynthArgs, mesh: &TriMesh) -> Result<SymmetryMap> {
+    if let Some(p) = &args.sym {
+        return Ok(read_symmetry_for(p, false, mesh)?);
+    }
+    if let Some(m) = args.mirror {
+        return Ok(derive(mesh, m));
+    }
+    if let Some(db) = &args.database {
+        let dir = if db.is_dir() {
+            db.clone()
+        } else {
+            db.parent().unwrap_or(Path::new(".")).to_path_buf()
+        };
+        let p = dir.join("symmetry.txt");
+        if p.is_file() {
+            return Ok(read_symmetry_for(&p, false, mesh)?);
+        }
+    }
+    eprintln!("texsynth: no --sym, --mirror or symmetry.txt: synthesizing without symmetry");
+    Ok(SymmetryMap::identity(mesh.n_vertices()))
+}
+
+/// `texsynth DBDIR ...` (or the built-in run without arguments): synthesizes and writes the
+/// outputs.
+pub(crate) fn run(args: &SynthArgs) -> Result<()> {
+    // Every option is checked before the work, not only when a stage reaches it.
+    let opts = synth_options(args)?;
+    let mut timings = Timings::new();
+    let (db, symmetry) = match &args.database {
+        Some(path) => {
+            let db = timings.time("load", || load_database(path))?;
+            let sym = symmetry(args, &db.mesh)?;
+            (db, sym)
+        }
+        None => {
+            eprintln!(
+                "texsynth: no database given: 12 procedural subjects on the built-in creature"
+            );
+            let b = timings.time("generate", || build_database(&[], 12, 0, Mirror::Auto))?;
+            let sym = match (&args.sym, &args.mirror) {
+                (None, None) => b.symmetry,
+                _ => symmetry(args, &b.db.mesh)?,
+            };
+            (b.db, sym)
+        }
+    };
+    let target = timings.time("target", || target(args, &db))?;
+    let bar = common::segment_progress_bar(args.patches);
+    let synthesis = synthesize(&db, &target, symmetry.as_slice(), &opts, &|p| {
+        common::show_segment_progress(&bar, p)
+    })
+    .context("synthesis failed")?;
+    bar.finish_and_clear();
+    for (stage, secs) in synthesis.timings.stages() {
+        timings.add(stage, *secs);
+    }
+    let quality = timings.time("quality", || evaluate(&db, &target, &synthesis));
+    eprintln!(
+        "texsynth: {} patches from {} subjects; high-frequency energy target {:.3e}, result \
+         {:.3e}, database {:.3e}; {} seam edges, disagreement {:.3e}; low-pass difference {:.4}",
+        synthesis.subject.len(),
+        db.textures.len(),
+        quality.hf_target,
+        quality.hf_result,
+        quality.hf_database,
+        quality.seams.seam_edges,
+        quality.seams.disagreement,
+        quality.low_pass_difference
+    );
+    let database_name = args.database.as_ref().map_or_else(
+        || "<built-in creature demo>".to_string(),
+        |p| p.display().to_string(),
+    );
+    let target_name = args.target.as_ref().map_or_else(
+        || {
+            format!(
+                "random PCA realisation, seed {}, {} components, low-passed at {} patch radii",
+                args.seed, args.components, args.smooth_target
+            )
+        },
+        |p| p.display().to_string(),
+    );
+    let files = timings.time("encode", || {
+        synthesis_files(&SynthesisOutputs {
+            db: &db,
+            symmetry: &symmetry,
+            target: &target,
+            synthesis: &synthesis,
+            quality: &quality,
+            opts: &opts,
+            database_name: &database_name,
+            target_name: &target_name,
+            atlas_size: args.atlas_size,
+        })
+    })?;
+    timings.time("write", || -> Result<()> {
+        std::fs::create_dir_all(&args.output)
+            .with_context(|| format!("cannot create {}", args.output.display()))?;
+        for (name, bytes) in &files {
+            common::write_output(&args.output.join(name), bytes)?;
+        }
+        Ok(())
+    })?;
+    eprintln!("texsynth: wrote {}", args.output.display());
+    common::report_timings(args.timings, &timings);
+    Ok(())
+}
+
+/// The target texture: the vertex colours of `--target`, else a random one drawn from the
+/// database (`--seed`).
+fn target(args: &SynthArgs, db: &Database) -> Result<Texture> {
+    if let Some(p) = &args.target {
+        let bytes = std::fs::read(p).with_context(|| format!("cannot read {}", p.display()))?;
+        let loaded = parse_mesh(&bytes, p)?;
+        if loaded.mesh.n_vertices() != db.mesh.n_vertices() {
+            bail!(
+                "target {} has {} vertices, the database meshes have {}",
+                p.display(),
+                loaded.mesh.n_vertices(),
+                db.mesh.n_vertices()
+            );
+        }
+        let colors = loaded
+            .attributes
+            .vertex_colors
+            .with_context(|| format!("target {} has no vertex colours", p.display()))?;
+        return Ok(Texture::from_colors(&colors));
+    }
+    Ok(random_target(
+        db,
+        args.components,
+        args.seed,
+        args.smooth_target,
+        args.patches,
+    )?)
+}
