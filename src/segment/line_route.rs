@@ -34,7 +34,7 @@ const PRUNE_SLACK: f64 = 0.005;
 
 /// The sides of the mesh without its symmetry line, and the goal-directed pruning fields of
 /// the sides that have been needed.
-pub(crate) struct LineRoute {
+pub(crate) struct LineRoute<'a> {
     /// Component of each vertex in the mesh without L ([`NONE`] on L).
     side: Vec<u32>,
     /// Per side needed so far: `remaining` for [`Prune`] (+inf off the side and L).
@@ -45,23 +45,23 @@ pub(crate) struct LineRoute {
     /// unknown): sets the budget of the pruning.
     upper: Vec<f64>,
     /// Per vertex, twice the longest edge of the faces around it (the fast-marching margin).
-    margin: Vec<f64>,
+    margin: &'a [f64],
     /// Absolute slack of the budget (mesh units).
     abs_slack: f64,
 }
 
-impl LineRoute {
+impl<'a> LineRoute<'a> {
     /// Routes with the sides of the symmetry line (`side`: #V, from [`Halves`]) and the
     /// fast-marching margins (`margin`: #V, [`crate::geodesic::FmmGeometry::margins`]).
     /// `abs_slack` (mesh units) widens every budget. Cost O(#V).
-    pub fn new(side: Vec<u32>, margin: &[f64], abs_slack: f64) -> LineRoute {
+    pub fn new(side: Vec<u32>, margin: &'a [f64], abs_slack: f64) -> LineRoute<'a> {
         let n = side.len();
         LineRoute {
             side,
             fields: Vec::new(),
             line_distance: None,
             upper: vec![f64::INFINITY; n],
-            margin: margin.to_vec(),
+            margin,
             abs_slack,
         }
     }
@@ -187,7 +187,7 @@ impl LineRoute {
                 prune: Some(Prune {
                     remaining: Remaining::EuclideanTo {
                         point: marcher.mesh.positions()[j as usize],
-                        slack: &self.margin,
+                        slack: self.margin,
                     },
                     budget,
                 }),

@@ -203,6 +203,8 @@ pub(crate) struct Pairwise<'a> {
     /// Per vertex, the allowance of the bounds for a coarse neighbourhood (mesh units, see
     /// [`coarse_allowance`]).
     coarse: Vec<f64>,
+    /// The fast-marching margins h (#V, [`crate::geodesic::FmmGeometry::margins`]).
+    margins: &'a [f64],
     slack: f64,
     line_slack: f64,
     line_reach: f64,
@@ -219,7 +221,7 @@ pub(crate) struct Pairwise<'a> {
     spent: Vec<(u32, usize)>,
     /// Pairs separated by the symmetry line are measured through it; `None` until the line
     /// front has run (fast mode) or the naive reference starts, and when there is no line.
-    route: Option<LineRoute>,
+    route: Option<LineRoute<'a>>,
     /// An upper bound of every criterion min{D̃0, D̃_l} from now on ([`Pairwise::set_ceiling`]).
     ceiling: f64,
     bounding_ws: Workspace,
@@ -233,14 +235,13 @@ impl<'a> Pairwise<'a> {
     /// `margins`: #V, the fast-marching margin h (twice the longest edge around each vertex,
     /// [`crate::geodesic::FmmGeometry::margins`]). `mean_edge` (mesh units) sets the
     /// absolute slack of the bounds; `line_reach` (mesh units) caps the fronts that link line
-    /// vertices.
-    /// `batch`: how many candidates [`Pairwise::exact_criteria`] resolves at once (in
-    /// parallel).
+    /// vertices. `batch`: how many candidates [`Pairwise::exact_criteria`] resolves at once
+    /// (in parallel).
     pub fn new(
         partner: &'a [u32],
         halves: &'a Halves,
         positions: &'a [[f64; 3]],
-        margins: &[f64],
+        margins: &'a [f64],
         mean_edge: f64,
         line_reach: f64,
         batch: usize,
@@ -261,6 +262,7 @@ impl<'a> Pairwise<'a> {
             lo,
             hi,
             coarse: coarse_allowance(margins, mean_edge),
+            margins,
             slack: 2.0 * mean_edge,
             line_slack: 0.5 * mean_edge,
             line_reach,
@@ -474,11 +476,7 @@ impl<'a> Pairwise<'a> {
             self.line_reach,
             [&mut head[0].ws, second],
         )?;
-        let mut route = LineRoute::new(
-            self.halves.side.clone(),
-            marcher.geom.margins(),
-            self.line_slack,
-        );
+        let mut route = LineRoute::new(self.halves.side.clone(), self.margins, self.line_slack);
         let to_line = ws_mixed.distances();
         route.set_line_distance(to_line);
         let (g, label) = (ws.distances(), ws.labels());
