@@ -560,3 +560,42 @@ fn pruned_growing_thresholds_match_unpruned_ones() {
         unpruned.stats
     );
 }
+
+/// Segments a shared scan at M = 100, σ = 0.2 with the map that `--mirror auto` derives, and
+/// returns the core SU. The map must keep every vertex's partner in its component's mirror
+/// component, and the patches must be exactly symmetric.
+fn scan_su(rel: &str, weld: bool) -> Option<f64> {
+    let path = common::shared(rel)?;
+    let mut loaded = read_mesh(&path).expect("shared scan reads");
+    if weld {
+        loaded = meshpatch::mesh::io::weld_by_position(&loaded).unwrap().0;
+    }
+    let mesh = loaded.mesh;
+    let derived = meshpatch::symmetry::derive_auto(&mesh, &Default::default());
+    assert_eq!(derived.map.n_component_mismatches(mesh.components()), 0);
+    let partner = derived.map.into_vec();
+    let seg = segment(&mesh, &partner, &SegmentOptions::default(), &quiet).unwrap();
+    assert_eq!(seg.ss_grown, 0.0, "{rel}");
+    assert_exactly_symmetric(&seg, &partner);
+    println!("{rel} (weld {weld}): SU core {:.2}%", 100.0 * seg.su_core);
+    Some(seg.su_core)
+}
+
+#[test]
+fn derived_maps_of_scans_keep_patches_uniform() {
+    // Measured SU core with the map derived by `--mirror auto`, and (before the components were
+    // paired and the unmatched vertices matched in further rounds) what it was:
+    // ICT neutral face (56 components: eyes, teeth...) 9.2% (78.1%); Lee Perry-Smith head as
+    // read, 15 pieces cut along UV seams, 8.2% (53.9%), and welded 6.1% (23.5%). Without any
+    // symmetry they are 9.1%, 6.3% and 3.4%: the head is only approximately symmetric.
+    for (rel, weld, bound) in [
+        ("ict_face/generic_neutral_mesh.obj", false, 0.12),
+        ("face/LeePerrySmith.obj", false, 0.10),
+        ("face/LeePerrySmith.obj", true, 0.08),
+    ] {
+        let Some(su) = scan_su(rel, weld) else {
+            return;
+        };
+        assert!(su < bound, "{rel} (weld {weld}): SU {su}");
+    }
+}

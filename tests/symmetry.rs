@@ -341,9 +341,10 @@ fn tolerance_rejects_far_matches() {
 
 #[test]
 fn later_rounds_match_vertices_that_lost_their_partner() {
-    // Points on the line y = z = 0: A = 1, A2 = 1.05, B = −1.02, C = −1.2, and a triangle on the
-    // plane x = 0. Mirrored, A and A2 are both nearest to B, which takes A; A2 and C are then
-    // each other's nearest unmatched mirror (distance 0.15).
+    // Points on the line y = z = 0: A = 1, A2 = 1.05, B = −1.02, C = −1.2, and a vertex P on the
+    // plane x = 0 with two more on it, joined into one component. Mirrored, A and A2 are both
+    // nearest to B, which takes A; A2 and C are then each other's nearest unmatched mirror
+    // (distance 0.15).
     let positions = vec![
         [1.0, 0.0, 0.0],
         [1.05, 0.0, 0.0],
@@ -353,7 +354,8 @@ fn later_rounds_match_vertices_that_lost_their_partner() {
         [0.0, 6.0, 0.0],
         [0.0, 5.0, 1.0],
     ];
-    let mesh = TriMesh::new(positions, vec![[4, 5, 6]]).unwrap();
+    let faces = vec![[0, 1, 4], [2, 3, 4], [4, 5, 6]];
+    let mesh = TriMesh::new(positions, faces).unwrap();
     let plane = Plane::through([0.0; 3], [1.0, 0.0, 0.0]).unwrap();
     let one = DeriveOptions {
         rounds: 1,
@@ -368,6 +370,63 @@ fn later_rounds_match_vertices_that_lost_their_partner() {
     assert!((d3.max_error * mesh.diagonal() - 0.15).abs() < 1e-12);
     // Errors over the 7 matched vertices: 0 ×3, 0.02 ×2, 0.15 ×2; the median is 0.02.
     assert!((d3.median_error * mesh.diagonal() - 0.02).abs() < 1e-12);
+}
+
+/// Three components about the plane x = 0: L (vertices 0–3), its approximate mirror R (4–7, or
+/// 4–6 without `r3`) and M (8–10), a one-sided triangle whose vertex m0 = (0.95, 0, 0) is the
+/// mutual nearest mirror of L's l3 = (−1, 0, 0), closer than R's r3 = (1.3, 0, 0).
+fn three_components(with_r3: bool) -> TriMesh {
+    let mut positions = vec![
+        [-2.0, 0.0, 0.0],
+        [-3.0, 0.0, 0.0],
+        [-2.5, 1.0, 0.0],
+        [-1.0, 0.0, 0.0],
+        [2.0, 0.0, 0.0],
+        [3.0, 0.0, 0.0],
+        [2.5, 1.0, 0.0],
+    ];
+    let mut faces = vec![[0, 1, 2], [0, 3, 2], [4, 5, 6]];
+    if with_r3 {
+        positions.push([1.3, 0.0, 0.0]);
+        faces.push([4, 7, 6]);
+    }
+    let m = positions.len() as u32;
+    positions.extend([[0.95, 0.0, 0.0], [0.5, 2.0, 0.0], [0.5, 2.0, 1.0]]);
+    faces.push([m, m + 1, m + 2]);
+    TriMesh::new(positions, faces).unwrap()
+}
+
+#[test]
+fn matches_stay_within_mirror_components() {
+    let mesh = three_components(true);
+    let plane = Plane::through([0.0; 3], [1.0, 0.0, 0.0]).unwrap();
+    // Mutual nearest matches alone pair l3 with M's m0, where l3 would be at infinite symmetric
+    // distance from every sample of L (their partners lie in R).
+    let crossed = SymmetryMap::from_vec(vec![4, 5, 6, 8, 0, 1, 2, 7, 3, 9, 10]).unwrap();
+    // l3 (partner in M, not R), m0 (partner in L, not M) and r3 (itself, not in L).
+    assert_eq!(crossed.n_component_mismatches(mesh.components()), 3);
+    // L pairs with R (6 first-round matches against 2 with M), so l3 takes r3 and m0 stays
+    // alone; M's other two vertices are nearest to themselves.
+    let d = derive_from_plane(&mesh, &plane, &DeriveOptions::default());
+    assert_eq!(d.map.as_slice(), &[4, 5, 6, 7, 0, 1, 2, 3, 8, 9, 10]);
+    assert_eq!((d.n_unmatched, d.n_on_plane), (1, 2));
+    assert_eq!(d.n_unpaired_components, 0);
+    // Errors: 0 for l0–l2 and r0–r2, 0.3 for l3 and r3, 1.0 for m1 and m2 (x = 0.5: nearest to
+    // their own mirror image, at twice their distance to the plane).
+    assert!((d.max_error * mesh.diagonal() - 1.0).abs() < 1e-12);
+    assert_eq!(d.median_error, 0.0);
+    assert_eq!(d.map.n_component_mismatches(mesh.components()), 0);
+}
+
+#[test]
+fn mirror_components_of_different_sizes_stay_unpaired() {
+    // Without r3, L has a vertex more than R: one of them would be left over.
+    let mesh = three_components(false);
+    let plane = Plane::through([0.0; 3], [1.0, 0.0, 0.0]).unwrap();
+    let d = derive_from_plane(&mesh, &plane, &DeriveOptions::default());
+    assert!(d.map.is_identity(), "{:?}", d.map);
+    assert_eq!((d.n_unmatched, d.n_on_plane), (8, 2));
+    assert_eq!(d.n_unpaired_components, 1);
 }
 
 #[test]

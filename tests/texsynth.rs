@@ -299,7 +299,12 @@ fn ict_face_hybrid_is_symmetric_detailed_and_faithful() {
     };
     let s = synthesize(&db, &target, &partner, &SynthOptions::default(), &|_| {}).unwrap();
     let q = evaluate(&db, &target, &s);
-    assert_eq!(s.subject.len(), 200);
+    // 200 patches, or one more when the last sample is a proper pair (paper §3.1).
+    assert!(
+        (200..=201).contains(&s.subject.len()),
+        "{}",
+        s.subject.len()
+    );
     let pair_of = &s.segmentation.patches.pair_of;
     assert!(
         pair_of

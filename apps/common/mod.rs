@@ -7,7 +7,7 @@
 use anyhow::{Context, Result};
 use meshpatch::mesh::{io, LoadedMesh};
 use meshpatch::symmetry::{
-    derive_auto, derive_from_plane, Axis, DeriveOptions, DerivedSymmetry, Plane,
+    derive_auto, derive_from_plane, Axis, DeriveOptions, DerivedSymmetry, Plane, SymmetryMap,
 };
 use meshpatch::timings::Timings;
 use meshpatch::TriMesh;
@@ -204,8 +204,8 @@ pub fn derive_mirror(mesh: &TriMesh, mirror: Mirror) -> DerivedSymmetry {
 pub const MIRROR_WARNING_MEDIAN: f64 = 0.01;
 
 /// Fraction of unmatched vertices above which a derived symmetry is reported as doubtful: only
-/// vertices near the plane find a mutual mirror partner on a posed mesh (TOSCA cat3: 80 %
-/// unmatched at a median error of 0.4 %; the symmetric ICT face: 0.5 %).
+/// vertices near the plane find a mutual mirror partner on a posed mesh (TOSCA cat3: 64 %
+/// unmatched at a median error of 0.8 %; the symmetric ICT face: none).
 pub const MIRROR_WARNING_UNMATCHED: f64 = 0.5;
 
 /// A warning when the derived symmetry `d` fits the mesh badly: its median mirror error exceeds
@@ -230,6 +230,32 @@ pub fn mirror_warning(mirror: Mirror, d: &DerivedSymmetry) -> Option<String> {
         100.0 * MIRROR_WARNING_MEDIAN,
         100.0 * MIRROR_WARNING_UNMATCHED
     ))
+}
+
+/// A warning when the derived symmetry `d` left pairs of mirror components unpaired (their
+/// vertices do not match one to one), `None` otherwise.
+pub fn unpaired_warning(mirror: Mirror, d: &DerivedSymmetry) -> Option<String> {
+    (d.n_unpaired_components > 0).then(|| {
+        format!(
+            "mirror {mirror}: {} pair(s) of mirror components do not match vertex for vertex;              they are segmented as unpaired components (their patches are not mirrored)",
+            d.n_unpaired_components
+        )
+    })
+}
+
+/// A warning when `map` sends vertices of one component to several components (see
+/// [`SymmetryMap::n_component_mismatches`]): each such group of vertices gets a sample and a
+/// patch of its own. `None` when the map is consistent.
+pub fn component_warning(map: &SymmetryMap, mesh: &TriMesh) -> Option<String> {
+    let n = map.n_component_mismatches(mesh.components());
+    (n > 0).then(|| {
+        format!(
+            "{n} vertices have their partner in another component than most of their \
+             component's vertices (or are their own partner in a component mirrored onto \
+             another); each such group is at infinite symmetric distance from the rest and gets \
+             a patch of its own"
+        )
+    })
 }
 
 /// `e` with the library's option field replaced by its command-line flag: `-M/--patches` for

@@ -166,6 +166,9 @@ fn symmetry(
     let mesh = &loaded.mesh;
     if let Some(path) = &args.sym {
         let map = read_symmetry_for(path, args.one_based, mesh)?;
+        if let Some(warning) = common::component_warning(&map, mesh) {
+            eprintln!("meshpatch: warning: {}: {warning}", path.display());
+        }
         return Ok(SymmetrySource {
             description: json!({"source": "file", "file": path.display().to_string(),
                                 "self_symmetric": map.n_self_symmetric()}),
@@ -175,7 +178,11 @@ fn symmetry(
     if let Some(mirror) = args.mirror {
         let derived = common::derive_mirror(mesh, mirror);
         report_mirror(mirror, &derived);
-        if let Some(warning) = common::mirror_warning(mirror, &derived) {
+        let warnings = [
+            common::mirror_warning(mirror, &derived),
+            common::unpaired_warning(mirror, &derived),
+        ];
+        for warning in warnings.into_iter().flatten() {
             eprintln!(
                 "meshpatch: warning: {}: {warning}",
                 common::input_name(args.mesh.as_deref())
@@ -186,6 +193,7 @@ fn symmetry(
                 "plane": {"normal": derived.plane.normal, "offset": derived.plane.offset},
                 "median_error": derived.median_error, "max_error": derived.max_error,
                 "unmatched": derived.n_unmatched,
+                "unpaired_components": derived.n_unpaired_components,
                 "self_symmetric": derived.map.n_self_symmetric()}),
             map: derived.map,
         });

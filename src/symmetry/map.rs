@@ -3,6 +3,8 @@
 //! their own partners (self-symmetric). Symmetric furthest point sampling (§3.1) and the
 //! symmetry-aware distances (§3.2) read the map through [`SymmetryMap::partner`].
 
+use std::collections::HashMap;
+
 use super::error::SymmetryError;
 use crate::mesh::TriMesh;
 
@@ -51,6 +53,30 @@ impl SymmetryMap {
     /// The partner i' of vertex `i` (`i < len()`; panics otherwise, like slice indexing). O(1).
     pub fn partner(&self, i: u32) -> u32 {
         self.map[i as usize]
+    }
+
+    /// Number of vertices whose partner lies in another component than the partners of most of
+    /// their component's vertices (`components`: the component id of each vertex, #V, as
+    /// [`TriMesh::components`] gives). Such a vertex is at infinite symmetric distance (eq 2)
+    /// from every sample of its component, so symmetric FPS gives it a sample of its own.
+    /// Vertices mapped to themselves in a component paired with another count too. Ties
+    /// between partner components go to the smaller id. O(#V).
+    pub fn n_component_mismatches(&self, components: &[u32]) -> usize {
+        let mut counts: HashMap<(u32, u32), usize> = HashMap::new();
+        for (i, &j) in self.map.iter().enumerate() {
+            *counts
+                .entry((components[i], components[j as usize]))
+                .or_default() += 1;
+        }
+        let mut best: HashMap<u32, (usize, u32)> = HashMap::new();
+        for (&(c, d), &k) in &counts {
+            let e = best.entry(c).or_insert((k, d));
+            if (k, std::cmp::Reverse(d)) > (e.0, std::cmp::Reverse(e.1)) {
+                *e = (k, d);
+            }
+        }
+        let kept: usize = best.values().map(|&(k, _)| k).sum();
+        self.map.len() - kept
     }
 
     /// The whole map, #V entries, `as_slice()[i]` = i'.

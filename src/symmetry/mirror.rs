@@ -6,14 +6,16 @@
 //! an involution; a vertex without a mutual match (or whose match is further than the tolerance)
 //! maps to itself and is counted as unmatched. A vertex whose reflection is nearest to itself
 //! lies on the plane and is self-symmetric. On meshes that are only approximately symmetric
-//! (irregular sampling, duplicated seam vertices) many vertices lose their mutual match; further
-//! rounds ([`DeriveOptions::rounds`]) match the still-unmatched vertices among themselves the
-//! same way, which keeps the map an involution.
+//! (irregular sampling, duplicated seam vertices) many vertices lose their mutual match, and on
+//! meshes of several components a component's matches may land in several others; the
+//! completion of `completion.rs` pairs the components and matches the rest across the plane in
+//! further rounds ([`DeriveOptions::rounds`]), which keeps the map an involution.
 
 use kiddo::immutable::float::kdtree::ImmutableKdTree;
 use kiddo::SquaredEuclidean;
 use rayon::prelude::*;
 
+use super::completion::complete;
 use super::map::SymmetryMap;
 use super::plane::Plane;
 use super::plane_fit::PlaneFitOptions;
@@ -27,9 +29,10 @@ pub struct DeriveOptions {
     /// of the bounding-box diagonal; mutual matches further apart are rejected (the vertices map
     /// to themselves). `None` accepts every mutual match. Default `None`.
     pub tolerance: Option<f64>,
-    /// Matching rounds: round 1 matches every vertex; each further round matches the vertices
-    /// still unmatched among themselves (mutual nearest mirror neighbours, never a vertex to
-    /// itself) and stops early when it adds nothing. 0 counts as 1. Default 3.
+    /// Most matching rounds per component pair: round 1 matches every vertex; each further
+    /// round matches the vertices still unmatched across the plane (or across two mirror
+    /// components) by mutual nearest mirror neighbours, and the rounds stop early when a side
+    /// is empty or a round adds nothing. 0 counts as 1. Default [`DEFAULT_ROUNDS`].
     pub rounds: usize,
     /// How [`super::derive_auto`] fits the plane (unused by [`derive_from_plane`]).
     pub fit: PlaneFitOptions,
@@ -39,11 +42,16 @@ impl Default for DeriveOptions {
     fn default() -> Self {
         DeriveOptions {
             tolerance: None,
-            rounds: 3,
+            rounds: DEFAULT_ROUNDS,
             fit: PlaneFitOptions::default(),
         }
     }
 }
+
+/// Default of [`DeriveOptions::rounds`]. Each round at least pairs the closest remaining
+/// vertices, and usually most of them; on the scans measured (docs/benchmarks.md) the rounds
+/// ran out of vertices long before this limit, which only bounds adversarial inputs.
+pub const DEFAULT_ROUNDS: usize = 200;
 
 /// A symmetry map derived from a mirror plane, with its quality.
 #[derive(Debug, Clone, PartialEq)]
@@ -62,6 +70,10 @@ pub struct DerivedSymmetry {
     /// Matched vertices whose reflection is nearest to themselves (on the plane); together with
     /// the unmatched ones they are the map's self-symmetric vertices.
     pub n_on_plane: usize,
+    /// Pairs of distinct connected components that mirror each other but whose vertices do not
+    /// match one to one; their vertices are left unmatched (mapped to themselves), since a
+    /// vertex left over would be at infinite symmetric distance (eq 2) from its component.
+    pub n_unpaired_components: usize,
 }
 
 /// Derives the symmetry map of `mesh` for the mirror `plane`: each vertex is reflected, matched
@@ -95,30 +107,18 @@ pub(crate) fn derive_with_index(
     let mut map: Vec<u32> = (0..n as u32).collect();
     // Mirror error of each matched vertex (position units); NaN while unmatched.
     let mut error = vec![f64::NAN; n];
-    let n_on_plane = accept_mutual(&ws.nearest, &ws.distance, limit, None, &mut map, &mut error);
-    for _ in 1..opts.rounds {
-        let rest: Vec<u32> = (0..n as u32)
-            .filter(|&i| error[i as usize].is_nan())
-            .collect();
-        if rest.len() < 2 {
-            break;
-        }
-        let points: Vec<[f64; 3]> = rest.iter().map(|&i| positions[i as usize]).collect();
-        let (mut nearest, mut distance) = (vec![0; rest.len()], vec![0.0; rest.len()]);
-        PointIndex::new(&points).match_reflected(&points, plane, &mut nearest, &mut distance);
-        let before = rest.len();
-        accept_mutual(
-            &nearest,
-            &distance,
-            limit,
-            Some(&rest),
-            &mut map,
-            &mut error,
-        );
-        if error.iter().filter(|e| e.is_nan()).count() == before {
-            break;
-        }
-    }
+    accept_mutual(&ws.nearest, &ws.distance, limit, &mut map, &mut error);
+    let completion = complete(
+        mesh,
+        plane,
+        limit,
+        opts.rounds.saturating_sub(1),
+        &mut map,
+        &mut error,
+    );
+    let n_on_plane = (0..n)
+        .filter(|&i| map[i] as usize == i && !error[i].is_nan())
+        .count();
     ws.scratch.clear();
     ws.scratch
         .extend(error.iter().filter(|e| !e.is_nan()).map(|e| e / unit));
@@ -126,8 +126,8 @@ pub(crate) fn derive_with_index(
     let max_error = ws.scratch.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let median_error = lower_median(&mut ws.scratch);
     DerivedSymmetry {
-        // Invariant: accept_mutual pairs vertices two by two (or fixes one), each at most once,
-        // and leaves every other vertex mapped to itself: an involution in range.
+        // Invariant: accept_mutual and complete pair vertices two by two (or fix one), each at
+        // most once, and leave every other vertex mapped to itself: an involution in range.
         map: SymmetryMap::from_vec_unchecked(map),
         plane: *plane,
         median_error,
@@ -138,35 +138,27 @@ pub(crate) fn derive_with_index(
         },
         n_unmatched,
         n_on_plane,
+        n_unpaired_components: completion.unpaired_component_pairs,
     }
 }
 
-/// Accepts the mutual matches of one round: point a (of `nearest`/`distance`, one entry per
-/// point) pairs with b = `nearest[a]` when `nearest[b] == a` and both distances are within
-/// `limit`. Points are mesh vertices (`ids` = `None`, and a point may match itself) or the
-/// vertices `ids[a]` (later rounds, no self matches). Writes `map` and `error` of accepted
-/// vertices (#V each) and returns the number of self matches. O(points).
+/// Accepts the mutual matches of the first round: vertex a pairs with b = `nearest[a]` (a
+/// itself when a lies on the plane) when `nearest[b] == a` and both distances are within
+/// `limit`. Writes `map` and `error` of accepted vertices (#V each). O(#V).
 fn accept_mutual(
     nearest: &[u32],
     distance: &[f64],
     limit: f64,
-    ids: Option<&[u32]>,
     map: &mut [u32],
     error: &mut [f64],
-) -> usize {
-    let vertex = |a: usize| ids.map_or(a as u32, |ids| ids[a]);
-    let mut n_self = 0;
+) {
     for a in 0..nearest.len() {
         let b = nearest[a] as usize;
-        let mutual = nearest[b] as usize == a && distance[a] <= limit && distance[b] <= limit;
-        if !mutual || (a == b && ids.is_some()) {
-            continue;
+        if nearest[b] as usize == a && distance[a] <= limit && distance[b] <= limit {
+            map[a] = b as u32;
+            error[a] = distance[a];
         }
-        n_self += usize::from(a == b);
-        map[vertex(a) as usize] = vertex(b);
-        error[vertex(a) as usize] = distance[a];
     }
-    n_self
 }
 
 /// The bounding-box diagonal of `mesh`, or 1 for a mesh with a single point, so errors can be
@@ -225,9 +217,9 @@ impl PointIndex {
         }
     }
 
-    /// For every point k of `points` (the indexed set, #V), the nearest indexed point to
-    /// `plane.reflect(points[k])` into `nearest[k]` and its distance into `distance[k]`.
-    /// `nearest` and `distance` have #V entries. Parallel; allocates nothing per query.
+    /// For every point k of `points` (the indexed set or any other), the nearest indexed point
+    /// to `plane.reflect(points[k])` into `nearest[k]` and its distance into `distance[k]`.
+    /// `nearest` and `distance` have one entry per point. Parallel; allocates nothing per query.
     pub fn match_reflected(
         &self,
         points: &[[f64; 3]],

@@ -6,7 +6,8 @@
 //! - `io.rs`: the text format (one partner index per line), [`read_symmetry`],
 //!   [`parse_symmetry`], [`write_symmetry`].
 //! - [`Plane`] (`plane.rs`): mirror planes and reflection.
-//! - `mirror.rs`: [`derive_from_plane`], the map of mutual nearest mirror matches (k-d tree).
+//! - `mirror.rs`: [`derive_from_plane`], the map of mutual nearest mirror matches (k-d tree);
+//!   `completion.rs` pairs mirror components and matches the remaining vertices across.
 //! - `plane_fit.rs`: [`fit_mirror_plane`] and [`derive_auto`], the mirror plane found from the
 //!   principal axes and refined by trimmed ICP.
 //!
@@ -14,6 +15,7 @@
 //!
 //! Errors are [`SymmetryError`] values that name the file, line and vertex.
 
+mod completion;
 pub mod distance;
 mod eigen3;
 pub mod error;
@@ -29,6 +31,6 @@ pub use io::{
     parse_symmetry, parse_symmetry_for, read_symmetry, read_symmetry_for, write_symmetry,
 };
 pub use map::SymmetryMap;
-pub use mirror::{derive_from_plane, DeriveOptions, DerivedSymmetry};
+pub use mirror::{derive_from_plane, DeriveOptions, DerivedSymmetry, DEFAULT_ROUNDS};
 pub use plane::{Axis, Plane};
 pub use plane_fit::{derive_auto, fit_mirror_plane, PlaneFitOptions, SEARCH_SAMPLES};

@@ -1,0 +1,235 @@
+//! Completing a mirror matching so that symmetric sampling can use it (paper §1.4, §3.1).
+//!
+//! The first round of [`super::mirror`] keeps mutual nearest mirror matches only. On an
+//! irregularly sampled scan that leaves many vertices unmatched, and on a mesh of several
+//! components (eyes, teeth, UV-seam pieces) it may pair the vertices of one component with
+//! several others. Both hurt the sampling of §3.1:
+//! - a vertex mapped to itself away from the plane is far from every sample near it, since its
+//!   partner term D(i', s') in eq 2 is D(i, s'), the distance to the other side; it becomes a
+//!   sample of its own with a patch of a few vertices;
+//! - a vertex whose partner lies in another component than its neighbours' partners is at
+//!   D̃ = ∞ from every sample of its component (eq 2), so it also takes a sample of its own.
+//!
+//! So [`complete`] first pairs the components (greedily, by the number of first-round matches
+//! between them; a component without a mirror component pairs with itself) and undoes the
+//! matches that go elsewhere. Then it matches the unmatched vertices of each pair in rounds of
+//! mutual nearest mirror matches:
+//! - within a self-paired component, among all its unmatched vertices. A vertex whose mirror
+//!   image is nearest to itself stays mapped to itself: its mirror error 2·|distance to the
+//!   plane| is then smaller than any partner's would be. Matching across the plane only would
+//!   pair such vertices with far ones (measured: up to 40% of the diagonal, and less uniform
+//!   patches);
+//! - between two paired components, across (a vertex of one with a vertex of the other). Each
+//!   round includes the closest remaining pair, because reflection is an isometry
+//!   (|R a − b| = |R b − a|), so the rounds go on until a side is empty (or the tolerance, or
+//!   the round limit). Two paired components whose vertices do not all pair up are left
+//!   unpaired, every vertex mapped to itself: a vertex left over would need a sample of its
+//!   own, and each component alone is a consistent (if not mirrored) class.
+
+use std::collections::HashMap;
+
+use super::mirror::PointIndex;
+use super::plane::Plane;
+use crate::mesh::TriMesh;
+
+/// What [`complete`] changed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) struct Completion {
+    /// Pairs of distinct components left unpaired because their vertices do not match one to
+    /// one.
+    pub unpaired_component_pairs: usize,
+}
+
+/// Completes the first-round matching `map` / `error` of `mesh` for `plane` (see the module
+/// doc). `map[i]` is i' (i itself when unmatched) and `error[i]` the mirror error of a matched
+/// vertex, NaN for an unmatched one; both are updated in place and stay an involution. Matches
+/// further apart than `limit` (position units) are refused; at most `max_rounds` rounds run per
+/// component pair. Deterministic. Cost per round: two k-d tree builds and queries over the
+/// unmatched vertices of the pair, O(k log k).
+pub(crate) fn complete(
+    mesh: &TriMesh,
+    plane: &Plane,
+    limit: f64,
+    max_rounds: usize,
+    map: &mut [u32],
+    error: &mut [f64],
+) -> Completion {
+    let comp = mesh.components();
+    let partner = pair_components(comp, mesh.n_components(), map, error);
+    undo_inconsistent(comp, &partner, map, error);
+    let mut unpaired = vec![false; mesh.n_components()];
+    let mut done = Completion::default();
+    for (first, a, b) in groups(&partner, comp, error) {
+        let other = partner[first as usize];
+        let positions = mesh.positions();
+        if other == first {
+            match_within(positions, plane, limit, max_rounds, a, map, error);
+            continue;
+        }
+        let mut sides = (a, b);
+        match_across(positions, plane, limit, max_rounds, &mut sides, map, error);
+        if !(sides.0.is_empty() && sides.1.is_empty()) {
+            unpaired[first as usize] = true;
+            unpaired[other as usize] = true;
+            done.unpaired_component_pairs += 1;
+        }
+    }
+    for i in 0..map.len() {
+        if unpaired[comp[i] as usize] {
+            map[i] = i as u32;
+            error[i] = f64::NAN;
+        }
+    }
+    done
+}
+
+/// The mirror component of each component: pairs are taken greedily by decreasing number of
+/// matched vertices between them (ties by component ids); a component left over is its own.
+fn pair_components(comp: &[u32], n_components: usize, map: &[u32], error: &[f64]) -> Vec<u32> {
+    let mut counts: HashMap<(u32, u32), usize> = HashMap::new();
+    for (i, &j) in map.iter().enumerate() {
+        if !error[i].is_nan() {
+            let (a, b) = (comp[i], comp[j as usize]);
+            *counts.entry((a.min(b), a.max(b))).or_default() += 1;
+        }
+    }
+    let mut order: Vec<((u32, u32), usize)> = counts.into_iter().collect();
+    order.sort_unstable_by(|x, y| y.1.cmp(&x.1).then(x.0.cmp(&y.0)));
+    let mut partner = vec![u32::MAX; n_components];
+    for ((a, b), _) in order {
+        if partner[a as usize] == u32::MAX && partner[b as usize] == u32::MAX {
+            partner[a as usize] = b;
+            partner[b as usize] = a;
+        }
+    }
+    for (c, p) in partner.iter_mut().enumerate() {
+        if *p == u32::MAX {
+            *p = c as u32;
+        }
+    }
+    partner
+}
+
+/// Unmatches every vertex whose partner is not in its component's mirror component. The
+/// pairing is symmetric, so both ends of a match are undone together.
+fn undo_inconsistent(comp: &[u32], partner: &[u32], map: &mut [u32], error: &mut [f64]) {
+    for i in 0..map.len() {
+        let j = map[i] as usize;
+        if !error[i].is_nan() && partner[comp[i] as usize] != comp[j] {
+            map[i] = i as u32;
+            error[i] = f64::NAN;
+        }
+    }
+}
+
+/// The unmatched vertices of each component pair, as (smaller component id, side A, side B):
+/// for a self-paired component all of them in A, for two paired components the vertices of
+/// each. In increasing component order.
+fn groups(partner: &[u32], comp: &[u32], error: &[f64]) -> Vec<(u32, Vec<u32>, Vec<u32>)> {
+    let mut keyed: Vec<(u32, bool, u32)> = Vec::new();
+    for (i, e) in error.iter().enumerate() {
+        if e.is_nan() {
+            let (c, d) = (comp[i], partner[comp[i] as usize]);
+            keyed.push((c.min(d), c > d, i as u32));
+        }
+    }
+    keyed.sort_unstable();
+    let mut out: Vec<(u32, Vec<u32>, Vec<u32>)> = Vec::new();
+    for (g, second, i) in keyed {
+        if out.last().is_none_or(|(last, _, _)| *last != g) {
+            out.push((g, Vec::new(), Vec::new()));
+        }
+        // Invariant: a group was pushed for `g` just above.
+        let (_, a, b) = out.last_mut().expect("group pushed");
+        if second {
+            b.push(i);
+        } else {
+            a.push(i);
+        }
+    }
+    out
+}
+
+/// Matches the vertices of `set` among themselves in rounds of mutual nearest mirror matches;
+/// a vertex whose mirror image is nearest to itself stays unmatched (see the module doc).
+fn match_within(
+    positions: &[[f64; 3]],
+    plane: &Plane,
+    limit: f64,
+    max_rounds: usize,
+    mut set: Vec<u32>,
+    map: &mut [u32],
+    error: &mut [f64],
+) {
+    for _ in 0..max_rounds {
+        if set.len() < 2 {
+            return;
+        }
+        let p = points(positions, &set);
+        let (near, dist) = nearest(&p, &p, plane);
+        let mut accepted = 0;
+        for (ka, &kb) in near.iter().enumerate() {
+            let kb = kb as usize;
+            if kb != ka && near[kb] as usize == ka && dist[ka] <= limit && dist[kb] <= limit {
+                map[set[ka] as usize] = set[kb];
+                error[set[ka] as usize] = dist[ka];
+                accepted += 1;
+            }
+        }
+        if accepted == 0 {
+            return;
+        }
+        set.retain(|&i| error[i as usize].is_nan());
+    }
+}
+
+/// Matches the vertices of `sides.0` with those of `sides.1` in rounds of mutual nearest mirror
+/// matches (see the module doc), removing matched vertices from both sides.
+fn match_across(
+    positions: &[[f64; 3]],
+    plane: &Plane,
+    limit: f64,
+    max_rounds: usize,
+    sides: &mut (Vec<u32>, Vec<u32>),
+    map: &mut [u32],
+    error: &mut [f64],
+) {
+    for _ in 0..max_rounds {
+        let (a, b) = (&sides.0, &sides.1);
+        if a.is_empty() || b.is_empty() {
+            return;
+        }
+        let (pa, pb) = (points(positions, a), points(positions, b));
+        let (near_b, dist_b) = nearest(&pb, &pa, plane);
+        let (near_a, dist_a) = nearest(&pa, &pb, plane);
+        let mut accepted = 0;
+        for (ka, &kb) in near_b.iter().enumerate() {
+            let kb = kb as usize;
+            if near_a[kb] as usize == ka && dist_b[ka] <= limit && dist_a[kb] <= limit {
+                let (i, j) = (a[ka] as usize, b[kb] as usize);
+                map[i] = j as u32;
+                map[j] = i as u32;
+                error[i] = dist_b[ka];
+                error[j] = dist_a[kb];
+                accepted += 1;
+            }
+        }
+        if accepted == 0 {
+            return;
+        }
+        sides.0.retain(|&i| error[i as usize].is_nan());
+        sides.1.retain(|&i| error[i as usize].is_nan());
+    }
+}
+
+fn points(positions: &[[f64; 3]], ids: &[u32]) -> Vec<[f64; 3]> {
+    ids.iter().map(|&i| positions[i as usize]).collect()
+}
+
+/// For each of `queries`, the nearest of `targets` to its mirror image and that distance.
+fn nearest(targets: &[[f64; 3]], queries: &[[f64; 3]], plane: &Plane) -> (Vec<u32>, Vec<f64>) {
+    let index = PointIndex::new(targets);
+    let (mut near, mut dist) = (vec![0; queries.len()], vec![0.0; queries.len()]);
+    index.match_reflected(queries, plane, &mut near, &mut dist);
+    (near, dist)
+}
