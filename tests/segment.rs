@@ -493,6 +493,101 @@ fn several_components_all_get_samples() {
     assert!(seg.sampling.labels.iter().all(|&l| l != NONE));
 }
 
+/// Positions and triangles of one component.
+type Part = (Vec<[f64; 3]>, Vec<[u32; 3]>);
+
+/// A unit sphere (vertices 0..642), a sphere of radius 0.5 at x = −4 and 40 specks (small
+/// tetrahedra, edge 0.05), the latter two mirrored about x = 0 when `mirrored` (speck pairs, the
+/// half sphere's mirror at x = +4), with the map that pairs them.
+fn sphere_and_specks(mirrored: bool) -> (TriMesh, Vec<u32>) {
+    let unit = shapes::icosphere(3, 1.0);
+    let half = shapes::icosphere(2, 0.5);
+    let mut positions = unit.positions().to_vec();
+    let mut tris = unit.triangles().to_vec();
+    let mut partner: Vec<u32> = x_mirror_map(&unit);
+    let mut add = |pts: Vec<[f64; 3]>, faces: &[[u32; 3]], positions: &mut Vec<[f64; 3]>| {
+        let base = positions.len() as u32;
+        tris.extend(faces.iter().map(|f| f.map(|v| v + base)));
+        positions.extend(pts);
+        base
+    };
+    let tet = [[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]];
+    let mut groups: Vec<Part> = Vec::new();
+    let moved = |m: &TriMesh, dx: f64| {
+        m.positions()
+            .iter()
+            .map(|p| [p[0] + dx, p[1], p[2]])
+            .collect()
+    };
+    groups.push((moved(&half, -4.0), half.triangles().to_vec()));
+    for k in 0..40 {
+        let c = [-2.0 - 0.1 * k as f64, 1.5 + 0.01 * k as f64, 0.2];
+        let pts = vec![
+            c,
+            [c[0] + 0.05, c[1], c[2]],
+            [c[0], c[1] + 0.05, c[2]],
+            [c[0], c[1], c[2] + 0.05],
+        ];
+        groups.push((pts, tet.to_vec()));
+    }
+    for (pts, faces) in &groups {
+        let n = pts.len() as u32;
+        let a = add(pts.clone(), faces, &mut positions);
+        if mirrored {
+            let flipped: Vec<[u32; 3]> = faces.iter().map(|f| [f[0], f[2], f[1]]).collect();
+            let b = add(
+                pts.iter().map(|p| [-p[0], p[1], p[2]]).collect(),
+                &flipped,
+                &mut positions,
+            );
+            partner.extend((0..n).map(|v| b + v));
+            partner.extend((0..n).map(|v| a + v));
+        } else {
+            partner.extend(a..a + n);
+        }
+    }
+    (TriMesh::new(positions, tris).expect("valid"), partner)
+}
+
+#[test]
+fn more_components_than_samples_go_to_the_largest() {
+    for mirrored in [false, true] {
+        let (mesh, partner) = sphere_and_specks(mirrored);
+        let groups = if mirrored { 83 } else { 42 };
+        assert_eq!(mesh.n_components(), groups);
+        let opts = SegmentOptions {
+            n_patches: 20,
+            ..SegmentOptions::default()
+        };
+        let seg = segment(&mesh, &partner, &opts, &quiet).expect("runs");
+        let centres = &seg.patches.centres;
+        let on = |lo: usize, hi: usize| {
+            centres
+                .iter()
+                .filter(|&&c| (lo..hi).contains(&(c as usize)))
+                .count()
+        };
+        let unit = 642;
+        let half = unit + 162 * if mirrored { 2 } else { 1 };
+        // The specks (4 vertices each, far smaller than a patch) get no sample; the spheres share
+        // the samples roughly by area (1 : 1/4 for each half sphere).
+        assert_eq!(
+            on(half, mesh.n_vertices()),
+            0,
+            "mirrored {mirrored}: {centres:?}"
+        );
+        assert!(seg.sampling.labels[half..].iter().all(|&l| l == NONE));
+        let small = on(unit, half);
+        assert!(
+            (2..=8).contains(&small),
+            "mirrored {mirrored}: {small} on the small spheres"
+        );
+        assert!(seg.sampling.labels[..half].iter().all(|&l| l != NONE));
+        assert_eq!(seg.ss_grown, 0.0);
+        assert_modes_agree(&mesh, &partner, 20, vec![], 0);
+    }
+}
+
 #[test]
 fn unreferenced_vertices_take_no_sample() {
     // A sphere plus two vertices that belong to no face: they are never reached by a front,

@@ -138,6 +138,27 @@ pub fn run(args: Args) -> Result<()> {
     )
     .with_context(|| format!("cannot segment {name}"))?;
     bar.finish_and_clear();
+    let cover = report::coverage(&loaded.mesh, &seg.sampling.labels, &seg.patches.centres);
+    if cover.unpatched_components > 0 {
+        eprintln!(
+            "meshpatch: warning: {name}: {} of {} components ({} vertices, {:.2}% of the area) \
+             got no patch: there are more components than patches, and these are too small for \
+             one at this -M (labelled -1)",
+            cover.unpatched_components,
+            loaded.mesh.n_components(),
+            cover.unpatched_vertices,
+            100.0 * cover.unpatched_area
+        );
+    }
+    if cover.small_component_patches > 0 {
+        eprintln!(
+            "meshpatch: warning: {name}: {} of {} patches lie on components smaller than a \
+             quarter of a patch (every component gets a patch when -M allows it); removing \
+             small components (floaters) makes the other patches more uniform",
+            cover.small_component_patches,
+            seg.patches.len()
+        );
+    }
     for (stage, secs) in seg.timings.stages() {
         timings.add(stage, *secs);
     }

@@ -7,6 +7,7 @@
 //! [`metrics`] scores size uniformity and symmetry (§5.1, eqs 11–12); [`pipeline`] runs it all.
 
 pub mod colors;
+mod components;
 pub mod error;
 pub mod fronts;
 pub mod growing;

@@ -5,6 +5,7 @@
 use super::pairwise::PairwiseStats;
 use super::pipeline::Segmentation;
 use super::FrontStats;
+use crate::mesh::{TriMesh, NONE};
 use serde::Serialize;
 
 /// One patch of the report.
@@ -99,5 +100,50 @@ pub fn report(seg: &Segmentation) -> SegmentReport {
             pairwise_counts: s.pairwise_counts,
         },
         patches,
+    }
+}
+
+/// How the patches cover the components of a mesh: those left without a patch (with more
+/// components than patches, the sampling leaves out those too small for one,
+/// [`super::symmetric_fps`]) and the patches spent on small components (with at least as many
+/// patches as components, every component gets one, however small).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Coverage {
+    /// Components (with at least one face) none of whose vertices has a patch.
+    pub unpatched_components: usize,
+    /// Their vertices.
+    pub unpatched_vertices: usize,
+    /// Their share of the surface area, in [0, 1].
+    pub unpatched_area: f64,
+    /// Patches whose centre lies on a component with less than a quarter of the mean patch
+    /// area (area / number of patches): such patches cannot be uniform with the others.
+    pub small_component_patches: usize,
+}
+
+/// The coverage of `mesh`'s components by the patches with core `labels` (#V, [`NONE`] where
+/// unlabelled) and `centres`. O(#V).
+pub fn coverage(mesh: &TriMesh, labels: &[u32], centres: &[u32]) -> Coverage {
+    let nc = mesh.n_components();
+    let (mut labelled, mut faced) = (vec![false; nc], vec![false; nc]);
+    let (mut vertices, mut area) = (vec![0usize; nc], vec![0.0f64; nc]);
+    for (v, &c) in mesh.components().iter().enumerate() {
+        let c = c as usize;
+        labelled[c] |= labels[v] != NONE;
+        faced[c] |= !mesh.vertex_faces(v as u32).is_empty();
+        vertices[c] += 1;
+        area[c] += mesh.vertex_areas()[v];
+    }
+    let total: f64 = area.iter().sum();
+    let left: Vec<usize> = (0..nc).filter(|&c| faced[c] && !labelled[c]).collect();
+    let left_area: f64 = left.iter().map(|&c| area[c]).sum();
+    let small = 0.25 * total / centres.len().max(1) as f64;
+    Coverage {
+        unpatched_components: left.len(),
+        unpatched_vertices: left.iter().map(|&c| vertices[c]).sum(),
+        unpatched_area: if total > 0.0 { left_area / total } else { 0.0 },
+        small_component_patches: centres
+            .iter()
+            .filter(|&&c| area[mesh.components()[c as usize] as usize] < small)
+            .count(),
     }
 }

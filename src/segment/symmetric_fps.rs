@@ -28,6 +28,7 @@
 //! [`FpsMode::Naive`] computes full maps and every D̃0 up front: the reference the fast mode
 //! must agree with (same samples, labels and distances, bit for bit).
 
+use super::components::ComponentQueue;
 use super::error::SegmentError;
 use super::fronts::{FrontStats, Marcher};
 use super::halves::Halves;
@@ -293,6 +294,11 @@ struct Fps<'a> {
     /// Candidates keyed by an upper bound of their criterion (see [`Fps::build_heap`]).
     heap: BinaryHeap<(u64, bool, Reverse<u32>)>,
     heap_valid: bool,
+    /// The components without a sample ([`super::components`]).
+    unsampled: ComponentQueue,
+    /// More components than samples: unsampled components compete by size, their candidates
+    /// stay out of `heap` until the component gets a sample.
+    by_size: bool,
     held: Vec<u32>,
     pending: Vec<(u32, f64)>,
     scores: Vec<f64>,
@@ -309,6 +315,20 @@ impl<'a> Fps<'a> {
         let n = mesh.n_vertices();
         let mean_edge = mesh.mean_edge_length();
         let margin = geom.margins();
+        let referenced: Vec<bool> = (0..n as u32)
+            .map(|v| !mesh.vertex_faces(v).is_empty())
+            .collect();
+        let unsampled = ComponentQueue::new(
+            mesh.components(),
+            mesh.n_components(),
+            mesh.vertex_areas(),
+            partner,
+            |i| {
+                let j = partner[i] as usize;
+                j >= i && referenced[i] && referenced[j]
+            },
+        );
+        let by_size = unsampled.cover_cost() > o.n_samples;
         let pairwise = Pairwise::new(
             partner,
             halves,
@@ -320,9 +340,7 @@ impl<'a> Fps<'a> {
         );
         Fps {
             partner,
-            referenced: (0..n as u32)
-                .map(|v| !mesh.vertex_faces(v).is_empty())
-                .collect(),
+            referenced,
             halves,
             components: mesh.components(),
             mode: o.mode,
@@ -350,6 +368,8 @@ impl<'a> Fps<'a> {
             ws2: Workspace::new(n),
             heap: BinaryHeap::new(),
             heap_valid: false,
+            unsampled,
+            by_size,
             held: Vec::new(),
             pending: Vec::new(),
             scores: Vec::new(),
@@ -390,7 +410,11 @@ impl<'a> Fps<'a> {
     /// The identity map (no symmetry) draws among all vertices. Cost O(#V).
     fn random_vertex(&self, rng: &mut ChaCha8Rng) -> u32 {
         let n = self.dl.len() as u32;
-        let referenced: Vec<u32> = (0..n).filter(|&v| self.referenced[v as usize]).collect();
+        let referenced: Vec<u32> = match self.unsampled.best() {
+            // More components than samples: start on the largest one.
+            Some((_, candidates)) if self.by_size => candidates.to_vec(),
+            _ => (0..n).filter(|&v| self.referenced[v as usize]).collect(),
+        };
         let on_line: Vec<u32> = referenced
             .iter()
             .copied()
@@ -414,6 +438,7 @@ impl<'a> Fps<'a> {
         self.centres.clear();
         self.pair_of.clear();
         self.heap_valid = false;
+        self.unsampled.clear();
     }
 
     /// The candidates maximising min{D̃0, D̃_l} (eq 5), sorted; `None` when every vertex is a
@@ -433,7 +458,17 @@ impl<'a> Fps<'a> {
             .peek()
             .map_or(0.0, |&(key, _, _)| f64::from_bits(key));
         self.pairwise.set_ceiling(ceiling);
-        let mut best = Best::default();
+        // An unsampled component competes with the key K_c (super::components).
+        let floor = self.by_size.then(|| self.unsampled.best()).flatten();
+        if let Some((key, candidates)) = floor.filter(|&(key, _)| ceiling < key) {
+            debug_assert!(key > 0.0 || candidates.is_empty());
+            return Ok(Some(candidates.to_vec()));
+        }
+        let floor_key = floor.map(|(key, _)| key);
+        let mut best = Best {
+            score: floor_key,
+            ties: Vec::new(),
+        };
         let mut pending = std::mem::take(&mut self.pending);
         let mut held = std::mem::take(&mut self.held);
         pending.clear();
@@ -481,6 +516,10 @@ impl<'a> Fps<'a> {
         }
         self.pending = pending;
         self.held = held;
+        if floor_key.is_some() && best.ties.is_empty() {
+            // No vertex reached the component's key: the component wins.
+            return Ok(self.unsampled.best().map(|(_, c)| c.to_vec()));
+        }
         Ok(best.into_ties())
     }
 
@@ -530,6 +569,9 @@ impl<'a> Fps<'a> {
             if j < i || self.dl[i] <= 0.0 || !self.referenced[i] || !self.referenced[j] {
                 continue;
             }
+            if self.by_size && !self.unsampled.is_sampled(i as u32) {
+                continue;
+            }
             let (upper, exact) = self.pairwise.criterion_bound(i, self.dl[i]);
             v.push((upper.to_bits(), exact, Reverse(i as u32)));
         }
@@ -576,7 +618,22 @@ impl<'a> Fps<'a> {
         }
         self.ws1 = ws1;
         self.ws2 = ws2;
+        self.mark_sampled(s);
+        self.mark_sampled(t);
         Ok(())
+    }
+
+    /// Marks the component of sample `v` sampled; under the size rule its candidates join the
+    /// heap the first time (the fronts have just given them finite keys).
+    fn mark_sampled(&mut self, v: u32) {
+        let Some(candidates) = self.unsampled.mark_sampled(v) else {
+            return;
+        };
+        if self.by_size && self.heap_valid {
+            for k in candidates {
+                self.queue(self.unsampled.candidate(k));
+            }
+        }
     }
 
     /// Runs the fronts of the new pair at once (`rayon::join`) and returns whether there are
