@@ -3,15 +3,20 @@
 //!
 //! Between components the geodesic distance is infinite, so a component without a sample is
 //! infinitely far from every sample (eqs 2–3) and plain FPS samples every component before
-//! any component gets a second sample. That is what the sampling does when the number of
-//! samples M allows every component one. With more components than samples (a scan with
-//! hundreds of floating specks) it would spend the samples on the specks, in random order, and
-//! leave the surface itself with one patch. Then an unsampled component c instead counts as
-//! being at K_c from the samples, where K_c = √2 · 2ρ_c estimates its diameter in the
-//! symmetry-aware distance (ρ_c: the largest distance of its vertices from their centroid;
-//! √2 because D̃ = √2·D for the identity map and on symmetric sides). That is the criterion
-//! its first sample would meet in a connected mesh, so components take part in FPS by size:
-//! the largest get samples, the smallest (too small for a patch at this M) none.
+//! any component gets a second sample. The sampling does that when the M samples allow every
+//! component one ([`ComponentQueue::cover_cost`]: two for a component whose first sample is
+//! likely a proper pair). With more components than that (a scan with hundreds of floating
+//! specks, a face model with eyes, teeth and lashes at small M) it would spend the samples on
+//! the small components, in random order, and leave the surface itself with a few patches.
+//! Then an unsampled component c instead counts as being at K_c = √2 · √(A_c / π) from the
+//! samples: the radius of a disc of its area A_c, times √2 because D̃ = √2·D for the identity
+//! map and on symmetric sides. A sampled region's criterion falls to about that radius when its
+//! patches are as large as the component, so components take part in FPS by area: the largest
+//! get samples, the smallest (smaller than a patch at this M) none. An area, unlike a diameter,
+//! keeps long thin components (lashes) from taking samples early.
+//!
+//! Measured on the ICT face (56 components, `--mirror auto`): SU 6.1% at M = 20 and 5.1% at
+//! M = 40, where one sample per component first left the face with 6 of 40 patches (SU 80%).
 
 /// The unsampled components and their keys K_c (see the module doc).
 pub(crate) struct ComponentQueue {

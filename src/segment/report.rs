@@ -105,7 +105,7 @@ pub fn report(seg: &Segmentation) -> SegmentReport {
 
 /// How the patches cover the components of a mesh: those left without a patch (with more
 /// components than patches, the sampling leaves out those too small for one,
-/// [`super::symmetric_fps`]) and the patches spent on small components (with at least as many
+/// [`super::symmetric_fps()`]) and the patches spent on small components (with at least as many
 /// patches as components, every component gets one, however small).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Coverage {
