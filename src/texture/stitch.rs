@@ -181,7 +181,8 @@ pub struct StitchInputs<'a> {
 
 /// Stitches one texture with `method` (module doc). Unobserved vertices: the non-Poisson
 /// methods give them the mean observed colour; the Poisson methods fill them smoothly (zero
-/// gradients). Cost: O(#V · views) for the baselines, plus the patch memberships for the patch
+/// gradients). The patch methods colour a component that got no patch from its least-angle
+/// views, like best-vertex and vertex-poisson. Cost: O(#V · views) for the baselines, plus the patch memberships for the patch
 /// methods, plus three CG solves (O(nnz) per iteration) for the Poisson methods. Errors:
 /// [`TextureError::Option`] when `opts` fails [`StitchOptions::check`] (before any work).
 pub fn stitch(
@@ -250,13 +251,17 @@ pub fn best_vertex(samples: &[ViewSamples]) -> Vec<Option<[f32; 3]>> {
 }
 
 /// The coarse texture: per vertex, the mean over the patches containing it of the patch's
-/// selected colour there (first view of the patch's order that observes the vertex).
+/// selected colour there (first view of the patch's order that observes the vertex). A vertex
+/// in no patch (on a component too small for one) takes the colour of its least-angle view,
+/// as in [`best_vertex`].
 pub fn patch_average(inputs: &StitchInputs) -> Vec<Option<[f32; 3]>> {
     let n = inputs.mesh.n_vertices();
     let mut sum = vec![[0.0f32; 3]; n];
     let mut count = vec![0u32; n];
+    let mut in_patch = vec![false; n];
     for m in 0..inputs.patches.len() {
         for &v in inputs.patches.set(m) {
+            in_patch[v as usize] = true;
             if let Some(k) = inputs.selection.source(m, v, inputs.samples) {
                 let c = inputs.samples[k as usize].colors[v as usize];
                 (0..3).for_each(|d| sum[v as usize][d] += c[d]);
@@ -264,9 +269,16 @@ pub fn patch_average(inputs: &StitchInputs) -> Vec<Option<[f32; 3]>> {
             }
         }
     }
-    sum.into_iter()
-        .zip(count)
-        .map(|(s, k)| (k > 0).then(|| s.map(|x| x / k as f32)))
+    let alone = match in_patch.iter().all(|&p| p) {
+        true => vec![None; n],
+        false => best_vertex(inputs.samples),
+    };
+    (0..n)
+        .map(|v| match (count[v], in_patch[v]) {
+            (0, false) => alone[v],
+            (0, true) => None,
+            (k, _) => Some(sum[v].map(|x| x / k as f32)),
+        })
         .collect()
 }
 
@@ -311,26 +323,30 @@ fn vertex_gradients(inputs: &StitchInputs) -> FaceField {
         .triangles()
         .par_iter()
         .zip(basis.par_iter())
-        .map(|(t, b)| {
-            let best = inputs
-                .samples
-                .iter()
-                .filter(|s| t.iter().all(|&v| s.observed[v as usize]))
-                .map(|s| (t.iter().map(|&v| s.angles[v as usize]).sum::<f32>(), s))
-                .min_by(|a, b| a.0.total_cmp(&b.0));
-            match best {
-                Some((_, s)) => face_gradient(b, t.map(|v| s.colors[v as usize])),
-                None => [[0.0; 3]; 3],
-            }
-        })
+        .map(|(t, b)| least_angle_gradient(inputs.samples, t, b))
         .collect()
+}
+
+/// The gradient on face `t` (basis `b`) of the view with the least mean corner angle among
+/// the views observing all three corners; zero when none does.
+fn least_angle_gradient(samples: &[ViewSamples], t: &[u32; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let best = samples
+        .iter()
+        .filter(|s| t.iter().all(|&v| s.observed[v as usize]))
+        .map(|s| (t.iter().map(|&v| s.angles[v as usize]).sum::<f32>(), s))
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    match best {
+        Some((_, s)) => face_gradient(b, t.map(|v| s.colors[v as usize])),
+        None => [[0.0; 3]; 3],
+    }
 }
 
 /// patch-poisson: on each face, among the patches containing all three corners (else those
 /// containing any corner), the selected textures that observe all three corners; the gradient
 /// of the one with the least mean corner angle ([`GradientRule::LeastAngle`]), the mean of
 /// their gradients ([`GradientRule::Mean`]) or that mean scaled per channel by their agreement
-/// ([`GradientRule::Agreed`]); zero when no patch texture observes the face.
+/// ([`GradientRule::Agreed`]); zero when no patch texture observes the face. A face with no
+/// corner in any patch (a component too small for a patch) takes the vertex-poisson gradient.
 fn patch_gradients(inputs: &StitchInputs, rule: GradientRule) -> FaceField {
     let gradients = face_gradients(inputs.mesh);
     let basis = gradients.basis();
@@ -348,6 +364,9 @@ fn patch_gradients(inputs: &StitchInputs, rule: GradientRule) -> FaceField {
                 .copied()
                 .filter(|m| p1.binary_search(m).is_ok() && p2.binary_search(m).is_ok())
                 .collect();
+            if p0.is_empty() && p1.is_empty() && p2.is_empty() {
+                return least_angle_gradient(inputs.samples, t, b);
+            }
             let candidates: Vec<u32> = if full.is_empty() {
                 let mut any: Vec<u32> = p0.iter().chain(p1).chain(p2).copied().collect();
                 any.sort_unstable();
@@ -522,6 +541,53 @@ mod tests {
         assert!(close(agreed[0][1], [0.0; 3]) && close(agreed[1][0], [0.0, 1.0, 0.0]));
         // Face 1 = (1, 3, 2) lies only in patch 0 (view 1): red y, both rules agree.
         assert!(close(least[1][0], [0.0, 1.0, 0.0]) && close(mean[1][0], [0.0, 1.0, 0.0]));
+    }
+
+    #[test]
+    fn a_component_in_no_patch_takes_its_best_view() {
+        // Two separate triangles; only the first (0, 1, 2) is a patch. View 0 sees everything
+        // at a grazing angle with red = x, view 1 sees the second triangle (3, 4, 5) head on
+        // with red = y.
+        let mesh = TriMesh::new(
+            vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [5.0, 0.0, 0.0],
+                [6.0, 0.0, 0.0],
+                [5.0, 1.0, 0.0],
+            ],
+            vec![[0, 1, 2], [3, 4, 5]],
+        )
+        .expect("valid mesh");
+        let red = |r: [f32; 6]| r.iter().map(|&x| [x, 0.0, 0.0]).collect::<Vec<_>>();
+        let samples = vec![
+            ViewSamples {
+                colors: red([0.0, 1.0, 0.0, 5.0, 6.0, 5.0].map(|x| x / 6.0)),
+                angles: vec![1.2; 6],
+                observed: vec![true; 6],
+            },
+            ViewSamples {
+                colors: red([0.0, 0.0, 0.0, 0.0, 0.0, 1.0]),
+                angles: vec![0.1; 6],
+                observed: vec![false, false, false, true, true, true],
+            },
+        ];
+        let patches = IndexSets::from_pairs(1, vec![(0, 0), (0, 1), (0, 2)]);
+        let (colors, g) = with_inputs(&mesh, &samples, &patches, |inputs| {
+            (
+                patch_average(inputs),
+                patch_gradients(inputs, GradientRule::Agreed),
+            )
+        });
+        // The patch's own vertices keep the patch's view (0); the others take view 1, their
+        // least-angle view, instead of no colour (the mean fill).
+        assert_eq!(colors[1], Some([1.0 / 6.0, 0.0, 0.0]));
+        assert_eq!(colors[5], Some([1.0, 0.0, 0.0]));
+        assert_eq!(colors[4], Some([0.0, 0.0, 0.0]));
+        let close = |a: [f64; 3], b: [f64; 3]| (0..3).all(|d| (a[d] - b[d]).abs() < 1e-6);
+        assert!(close(g[0][0], [1.0 / 6.0, 0.0, 0.0]), "{:?}", g[0]);
+        assert!(close(g[1][0], [0.0, 1.0, 0.0]), "{:?}", g[1]);
     }
 
     #[test]
