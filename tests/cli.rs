@@ -784,3 +784,71 @@ fn segment_and_geodesic_check_their_options_before_reading_the_mesh() {
         assert!(!err.contains("built-in"), "{args:?}: {err}");
     }
 }
+
+/// A 4 × 4 grid of the unit square plus `specks` separate small triangles beside it.
+fn grid_with_specks_off(specks: usize) -> String {
+    let grid = grid_off(1.0);
+    let mut lines = grid.lines();
+    let _ = lines.next();
+    let counts: Vec<usize> = lines
+        .next()
+        .expect("counts")
+        .split_whitespace()
+        .map(|t| t.parse().expect("count"))
+        .collect();
+    let body: Vec<&str> = lines.collect();
+    let (nv, nf) = (counts[0], counts[1]);
+    let mut s = format!("OFF\n{} {} 0\n", nv + 3 * specks, nf + specks);
+    for line in &body[..nv] {
+        s.push_str(&format!("{line}\n"));
+    }
+    for k in 0..specks {
+        let x = 2.0 + 0.1 * k as f64;
+        s.push_str(&format!("{x} 0 0\n{} 0 0\n{x} 0.01 0\n", x + 0.01));
+    }
+    for line in &body[nv..] {
+        s.push_str(&format!("{line}\n"));
+    }
+    for k in 0..specks {
+        let a = nv + 3 * k;
+        s.push_str(&format!("3 {} {} {}\n", a, a + 1, a + 2));
+    }
+    s
+}
+
+#[test]
+fn segment_warns_about_components_too_small_for_a_patch() {
+    let dir = temp_dir("seg-specks");
+    let mesh = dir.join("specks.off");
+    std::fs::write(&mesh, grid_with_specks_off(6)).expect("write mesh");
+    let out_dir = dir.join("out");
+    let run = |m: &str| {
+        let out = meshpatch(&[
+            "segment",
+            mesh.to_str().expect("utf-8"),
+            "-M",
+            m,
+            "--no-preview",
+            "-o",
+            out_dir.to_str().expect("utf-8"),
+        ]);
+        let err = text(&out.stderr);
+        assert!(out.status.success(), "{err}");
+        err
+    };
+    // 7 components, 4 patches: the specks get none, the grid all four.
+    let err = run("4");
+    assert!(
+        err.contains("specks.off: 6 of 7 components (18 vertices") && err.contains("no patch"),
+        "{err}"
+    );
+    let labels = std::fs::read_to_string(out_dir.join("labels.txt")).expect("labels");
+    let labels: Vec<i64> = labels.lines().map(|l| l.parse().expect("label")).collect();
+    assert!(labels[..25].iter().all(|&l| l >= 0) && labels[25..].iter().all(|&l| l == -1));
+    // 10 patches: every component gets one, and the six on the specks are reported.
+    let err = run("10");
+    assert!(
+        err.contains("6 of 10 patches lie on components smaller"),
+        "{err}"
+    );
+}
