@@ -681,12 +681,12 @@ fn derived_maps_of_scans_keep_patches_uniform() {
     // Measured SU core with the map derived by `--mirror auto`, and (before the components were
     // paired and the unmatched vertices matched in further rounds) what it was:
     // ICT neutral face (56 components: eyes, teeth...) 9.2% (78.1%); Lee Perry-Smith head as
-    // read, 15 pieces cut along UV seams, 8.2% (53.9%), and welded 6.1% (23.5%). Without any
+    // read, 15 pieces cut along UV seams, 7.9% (53.9%), and welded 5.9% (23.5%). Without any
     // symmetry they are 9.1%, 6.3% and 3.4%: the head is only approximately symmetric.
     for (rel, weld, bound) in [
         ("ict_face/generic_neutral_mesh.obj", false, 0.12),
         ("face/LeePerrySmith.obj", false, 0.10),
-        ("face/LeePerrySmith.obj", true, 0.08),
+        ("face/LeePerrySmith.obj", true, 0.075),
     ] {
         let Some(su) = scan_su(rel, weld) else {
             return;

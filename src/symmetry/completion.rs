@@ -15,10 +15,14 @@
 //! matches that go elsewhere. Then it matches the unmatched vertices of each pair in rounds of
 //! mutual nearest mirror matches:
 //! - within a self-paired component, among all its unmatched vertices. A vertex whose mirror
-//!   image is nearest to itself stays mapped to itself: its mirror error 2·|distance to the
-//!   plane| is then smaller than any partner's would be. Matching across the plane only would
-//!   pair such vertices with far ones (measured: up to 40% of the diagonal, and less uniform
-//!   patches);
+//!   image is nearest to itself stays mapped to itself (its mirror error 2·|distance to the
+//!   plane| is smaller than any remaining partner's) and leaves the set, so that the vertices
+//!   that wanted it may match their next nearest. The rounds stop when one settles nothing,
+//!   or at the round limit. Measured on the shared scans (docs/benchmarks.md), the limit
+//!   matters: running the matching to completion (greedily, in increasing mirror error) pairs
+//!   the last vertices with far ones, up to half the diagonal apart, and gives less uniform
+//!   patches; so does matching across the plane only, or capping later matches at the first
+//!   round's largest error (then more vertices keep themselves);
 //! - between two paired components, across (a vertex of one with a vertex of the other). Each
 //!   round includes the closest remaining pair, because reflection is an isometry
 //!   (|R a − b| = |R b − a|), so the rounds go on until a side is empty (or the tolerance, or
@@ -151,7 +155,8 @@ fn groups(partner: &[u32], comp: &[u32], error: &[f64]) -> Vec<(u32, Vec<u32>, V
 }
 
 /// Matches the vertices of `set` among themselves in rounds of mutual nearest mirror matches;
-/// a vertex whose mirror image is nearest to itself stays unmatched (see the module doc).
+/// a vertex whose mirror image is nearest to itself stays unmatched and leaves the set (see the
+/// module doc).
 fn match_within(
     positions: &[[f64; 3]],
     plane: &Plane,
@@ -167,19 +172,25 @@ fn match_within(
         }
         let p = points(positions, &set);
         let (near, dist) = nearest(&p, &p, plane);
-        let mut accepted = 0;
+        let mut settled = 0;
         for (ka, &kb) in near.iter().enumerate() {
             let kb = kb as usize;
             if kb != ka && near[kb] as usize == ka && dist[ka] <= limit && dist[kb] <= limit {
                 map[set[ka] as usize] = set[kb];
                 error[set[ka] as usize] = dist[ka];
-                accepted += 1;
             }
+            settled += usize::from(kb == ka || !error[set[ka] as usize].is_nan());
         }
-        if accepted == 0 {
+        if settled == 0 {
             return;
         }
-        set.retain(|&i| error[i as usize].is_nan());
+        // A vertex nearest to its own mirror image stays so while the set shrinks: it keeps
+        // itself, and leaves the set so that the others may match their next nearest.
+        let mut k = 0;
+        set.retain(|&i| {
+            k += 1;
+            near[k - 1] as usize != k - 1 && error[i as usize].is_nan()
+        });
     }
 }
 
