@@ -27,6 +27,10 @@
 //! [`super::pairwise`]), two candidates at a time in parallel.
 //! [`FpsMode::Naive`] computes full maps and every D̃0 up front: the reference the fast mode
 //! must agree with (same samples, labels and distances, bit for bit).
+//!
+//! On a mesh of several components, a component without a sample is infinitely far from the
+//! samples, so every component gets one first. When M is too small for that, components
+//! without a sample compete by area instead (see `components.rs`).
 
 use super::components::ComponentQueue;
 use super::error::SegmentError;
@@ -407,7 +411,8 @@ impl<'a> Fps<'a> {
     /// A random vertex for the random start: drawn among the self-symmetric vertices when
     /// there are any (one front instead of two, and the other core meanwhile runs the line
     /// front of the pairwise bounds), else among all; vertices of no face are never drawn.
-    /// The identity map (no symmetry) draws among all vertices. Cost O(#V).
+    /// The identity map (no symmetry) draws among all vertices. When components compete by
+    /// area, the draw is among the candidates of the largest one. Cost O(#V).
     fn random_vertex(&self, rng: &mut ChaCha8Rng) -> u32 {
         let n = self.dl.len() as u32;
         let referenced: Vec<u32> = match self.unsampled.best() {

@@ -166,30 +166,64 @@ fn match_within(
     map: &mut [u32],
     error: &mut [f64],
 ) {
+    // Per vertex of `set` (aligned): its nearest mirror match in the set and that distance.
+    // A vertex's nearest stays its nearest while that one remains (the set only shrinks), so
+    // each round queries only the vertices whose nearest has left.
+    let mut near: Vec<u32> = vec![u32::MAX; set.len()];
+    let mut dist: Vec<f64> = vec![f64::INFINITY; set.len()];
+    let mut slot: Vec<u32> = vec![u32::MAX; map.len()];
     for _ in 0..max_rounds {
         if set.len() < 2 {
             return;
         }
-        let p = points(positions, &set);
-        let (near, dist) = nearest(&p, &p, plane);
-        let mut settled = 0;
-        for (ka, &kb) in near.iter().enumerate() {
-            let kb = kb as usize;
-            if kb != ka && near[kb] as usize == ka && dist[ka] <= limit && dist[kb] <= limit {
-                map[set[ka] as usize] = set[kb];
-                error[set[ka] as usize] = dist[ka];
+        for (q, &v) in set.iter().enumerate() {
+            slot[v as usize] = q as u32;
+        }
+        let stale = |n: u32| n == u32::MAX || set.get(slot[n as usize] as usize) != Some(&n);
+        let dirty: Vec<usize> = (0..set.len()).filter(|&q| stale(near[q])).collect();
+        if !dirty.is_empty() {
+            let index = PointIndex::new(&points(positions, &set));
+            let queries: Vec<[f64; 3]> =
+                dirty.iter().map(|&q| positions[set[q] as usize]).collect();
+            let (mut hit, mut d) = (vec![0; dirty.len()], vec![0.0; dirty.len()]);
+            index.match_reflected(&queries, plane, &mut hit, &mut d);
+            for (k, &q) in dirty.iter().enumerate() {
+                near[q] = set[hit[k] as usize];
+                dist[q] = d[k];
             }
-            settled += usize::from(kb == ka || !error[set[ka] as usize].is_nan());
+        }
+        let mut settled = 0;
+        for q in 0..set.len() {
+            let (v, w) = (set[q], near[q]);
+            let back = near[slot[w as usize] as usize];
+            if w != v && back == v && dist[q] <= limit && dist[slot[w as usize] as usize] <= limit {
+                map[v as usize] = w;
+                error[v as usize] = dist[q];
+            }
+            settled += usize::from(w == v || !error[v as usize].is_nan());
         }
         if settled == 0 {
             return;
         }
         // A vertex nearest to its own mirror image stays so while the set shrinks: it keeps
         // itself, and leaves the set so that the others may match their next nearest.
-        let mut k = 0;
-        set.retain(|&i| {
-            k += 1;
-            near[k - 1] as usize != k - 1 && error[i as usize].is_nan()
+        let keep: Vec<bool> = (0..set.len())
+            .map(|q| near[q] != set[q] && error[set[q] as usize].is_nan())
+            .collect();
+        let mut q = 0;
+        set.retain(|_| {
+            q += 1;
+            keep[q - 1]
+        });
+        let mut q = 0;
+        near.retain(|_| {
+            q += 1;
+            keep[q - 1]
+        });
+        let mut q = 0;
+        dist.retain(|_| {
+            q += 1;
+            keep[q - 1]
         });
     }
 }
