@@ -62,16 +62,22 @@ pub(crate) fn complete(
     let partner = pair_components(comp, mesh.n_components(), map, error);
     undo_inconsistent(comp, &partner, map, error);
     let mut unpaired = vec![false; mesh.n_components()];
+    let mut slot = vec![u32::MAX; map.len()];
     let mut done = Completion::default();
+    let rounds = Rounds {
+        positions: mesh.positions(),
+        plane,
+        limit,
+        max: max_rounds,
+    };
     for (first, a, b) in groups(&partner, comp, error) {
         let other = partner[first as usize];
-        let positions = mesh.positions();
         if other == first {
-            match_within(positions, plane, limit, max_rounds, a, map, error);
+            match_within(&rounds, a, map, error, &mut slot);
             continue;
         }
         let mut sides = (a, b);
-        match_across(positions, plane, limit, max_rounds, &mut sides, map, error);
+        match_across(&rounds, &mut sides, map, error);
         if !(sides.0.is_empty() && sides.1.is_empty()) {
             unpaired[first as usize] = true;
             unpaired[other as usize] = true;
@@ -154,25 +160,33 @@ fn groups(partner: &[u32], comp: &[u32], error: &[f64]) -> Vec<(u32, Vec<u32>, V
     out
 }
 
+/// The geometry and limits of the matching rounds.
+struct Rounds<'a> {
+    positions: &'a [[f64; 3]],
+    plane: &'a Plane,
+    /// Largest accepted mirror error (position units).
+    limit: f64,
+    /// Most rounds per component pair.
+    max: usize,
+}
+
 /// Matches the vertices of `set` among themselves in rounds of mutual nearest mirror matches;
 /// a vertex whose mirror image is nearest to itself stays unmatched and leaves the set (see the
-/// module doc).
+/// module doc). `slot` (#V, any content) is scratch space.
 fn match_within(
-    positions: &[[f64; 3]],
-    plane: &Plane,
-    limit: f64,
-    max_rounds: usize,
+    r: &Rounds,
     mut set: Vec<u32>,
     map: &mut [u32],
     error: &mut [f64],
+    slot: &mut [u32],
 ) {
+    let (positions, plane, limit) = (r.positions, r.plane, r.limit);
     // Per vertex of `set` (aligned): its nearest mirror match in the set and that distance.
     // A vertex's nearest stays its nearest while that one remains (the set only shrinks), so
     // each round queries only the vertices whose nearest has left.
     let mut near: Vec<u32> = vec![u32::MAX; set.len()];
     let mut dist: Vec<f64> = vec![f64::INFINITY; set.len()];
-    let mut slot: Vec<u32> = vec![u32::MAX; map.len()];
-    for _ in 0..max_rounds {
+    for _ in 0..r.max {
         if set.len() < 2 {
             return;
         }
@@ -210,36 +224,26 @@ fn match_within(
         let keep: Vec<bool> = (0..set.len())
             .map(|q| near[q] != set[q] && error[set[q] as usize].is_nan())
             .collect();
-        let mut q = 0;
-        set.retain(|_| {
-            q += 1;
-            keep[q - 1]
-        });
-        let mut q = 0;
-        near.retain(|_| {
-            q += 1;
-            keep[q - 1]
-        });
-        let mut q = 0;
-        dist.retain(|_| {
-            q += 1;
-            keep[q - 1]
-        });
+        retain_marked(&mut set, &keep);
+        retain_marked(&mut near, &keep);
+        retain_marked(&mut dist, &keep);
     }
+}
+
+/// Keeps the entries `values[q]` with `keep[q]`, in order.
+fn retain_marked<T>(values: &mut Vec<T>, keep: &[bool]) {
+    let mut q = 0;
+    values.retain(|_| {
+        q += 1;
+        keep[q - 1]
+    });
 }
 
 /// Matches the vertices of `sides.0` with those of `sides.1` in rounds of mutual nearest mirror
 /// matches (see the module doc), removing matched vertices from both sides.
-fn match_across(
-    positions: &[[f64; 3]],
-    plane: &Plane,
-    limit: f64,
-    max_rounds: usize,
-    sides: &mut (Vec<u32>, Vec<u32>),
-    map: &mut [u32],
-    error: &mut [f64],
-) {
-    for _ in 0..max_rounds {
+fn match_across(r: &Rounds, sides: &mut (Vec<u32>, Vec<u32>), map: &mut [u32], error: &mut [f64]) {
+    let (positions, plane, limit) = (r.positions, r.plane, r.limit);
+    for _ in 0..r.max {
         let (a, b) = (&sides.0, &sides.1);
         if a.is_empty() || b.is_empty() {
             return;
