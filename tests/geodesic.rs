@@ -375,6 +375,7 @@ fn pair_bound_confines_the_front_to_the_root_sum_square() {
             partner_positions: &partner_positions,
             point: mesh.positions()[t as usize],
             weight,
+            ball: 0.0,
         };
         let opts = FmmOptions {
             pair_bound: Some(pair_bound),

@@ -694,3 +694,18 @@ fn derived_maps_of_scans_keep_patches_uniform() {
         assert!(su < bound, "{rel} (weld {weld}): SU {su}");
     }
 }
+
+/// A scan that is only roughly symmetric, with the map `--mirror auto` derives: vertices left
+/// mapped to themselves away from the plane are far (eq 2) from samples their neighbours are
+/// near, so a sample improves them across vertices it cannot improve. The fast fronts must
+/// still reach them exactly (before, the two modes parted at the seventh sample here).
+#[test]
+fn naive_and_fast_agree_with_a_derived_map_of_a_scan() {
+    let Some(path) = common::shared("meshes/elephant.off") else {
+        return;
+    };
+    let mesh = read_mesh(&path).expect("elephant reads").mesh;
+    let derived = meshpatch::symmetry::derive_auto(&mesh, &Default::default());
+    assert!(derived.n_unmatched > 100, "{}", derived.n_unmatched);
+    assert_modes_agree(&mesh, derived.map.as_slice(), 50, vec![], 0);
+}

@@ -120,12 +120,19 @@ pub struct PairBound<'a> {
     /// Factor in \[0, 1\] on the straight-line distance: below 1 it leaves room for a second
     /// distance that is a little shorter than the first one's mirror would be.
     pub weight: f64,
+    /// Every tentative distance below this radius is admitted whatever the caps (0: none). A
+    /// front stopped at a radius is exact within it, so this keeps the front exact out to
+    /// vertices whose caps cannot be trusted to leave a path open.
+    pub ball: f64,
 }
 
 impl PairBound<'_> {
     /// Whether vertex `v` may take the tentative distance `d`.
     #[inline]
     fn admits(&self, v: usize, d: f64) -> bool {
+        if d < self.ball {
+            return true;
+        }
         let slack = self.slack[v];
         let cap = self.cap[v] + slack;
         if d >= cap {

@@ -28,6 +28,14 @@
 //! [`FpsMode::Naive`] computes full maps and every D̃0 up front: the reference the fast mode
 //! must agree with (same samples, labels and distances, bit for bit).
 //!
+//! Where the map is far from an isometry (a vertex left mapped to itself away from the plane,
+//! as derived maps of scans have), a vertex's D̃_l can exceed its neighbours' by far, and a new
+//! sample may improve it across vertices it cannot improve, which the confinement would cut.
+//! Such vertices are found once (`irregular_vertices`), and the fronts of a new pair run
+//! unconfined out to the distance at which they could still improve one
+//! ([`PairBound::ball`]). Exact mirror maps have none (TOSCA: none on the neutral poses, 3
+//! vertices on cat2).
+//!
 //! On a mesh of several components, a component without a sample is infinitely far from the
 //! samples, so every component gets one first. When M is too small for that, components
 //! without a sample compete by area instead (see `components.rs`).
@@ -212,6 +220,25 @@ fn check(mesh: &TriMesh, partner: &[u32], opts: &FpsOptions) -> Result<(), Segme
     Ok(())
 }
 
+/// The vertices where the symmetry map is far from an isometry: some edge (i, k) whose
+/// partners lie more than twice its length (plus the margin of i) apart, e.g. a vertex mapped
+/// to itself away from the plane while its neighbours have partners on the other side. Their
+/// D̃_l can exceed their neighbours' by far, so a sample may improve them across vertices it
+/// cannot improve, where the confinement of the fronts would cut the paths. An exact mirror map
+/// has none. O(#E).
+fn irregular_vertices(mesh: &TriMesh, partner: &[u32], margin: &[f64]) -> Vec<u32> {
+    let x = mesh.positions();
+    let d = |a: u32, b: u32| crate::vec3::distance(x[a as usize], x[b as usize]);
+    (0..mesh.n_vertices() as u32)
+        .filter(|&i| {
+            let pi = partner[i as usize];
+            mesh.vertex_neighbors(i)
+                .iter()
+                .any(|&k| d(pi, partner[k as usize]) > 2.0 * d(i, k) + margin[i as usize])
+        })
+        .collect()
+}
+
 /// One of `ties` (sorted, non-empty), drawn from `rng` only when there is a choice.
 fn pick(ties: &[u32], rng: &mut ChaCha8Rng) -> u32 {
     if ties.len() == 1 {
@@ -300,6 +327,8 @@ struct Fps<'a> {
     heap_valid: bool,
     /// The components without a sample ([`super::components`]).
     unsampled: ComponentQueue,
+    /// Vertices where the map is far from an isometry ([`irregular_vertices`]).
+    irregular: Vec<u32>,
     /// More components than samples: unsampled components compete by size, their candidates
     /// stay out of `heap` until the component gets a sample.
     by_size: bool,
@@ -374,6 +403,7 @@ impl<'a> Fps<'a> {
             heap_valid: false,
             unsampled,
             by_size,
+            irregular: irregular_vertices(mesh, partner, margin),
             held: Vec::new(),
             pending: Vec::new(),
             scores: Vec::new(),
@@ -652,6 +682,11 @@ impl<'a> Fps<'a> {
     /// ([`Pairwise::prepare_line`]).
     fn run_fronts(&mut self, s: u32, t: u32) -> Result<bool, SegmentError> {
         let fast = self.mode == FpsMode::Fast;
+        let ball = if fast {
+            self.irregular_reach(s, t)
+        } else {
+            0.0
+        };
         let confined = |mask: Option<&'a [bool]>, other: u32| FmmOptions {
             pair_bound: fast.then_some(PairBound {
                 cap: &self.dl,
@@ -659,6 +694,7 @@ impl<'a> Fps<'a> {
                 partner_positions: &self.partner_positions,
                 point: self.positions[other as usize],
                 weight: PARTNER_WEIGHT,
+                ball,
             }),
             mask,
             ..self.base
@@ -694,6 +730,36 @@ impl<'a> Fps<'a> {
         r1?;
         r2?;
         Ok(opts2.is_some())
+    }
+
+    /// The radius out to which the fronts of the new pair (s, t) run unconfined so that they
+    /// stay exact at the irregular vertices ([`irregular_vertices`]) they may improve, 0 when
+    /// there is none. For an irregular i of the pair's components with cap c = D̃_l(i) +
+    /// margin: an improvement needs D(x, y)² + D(x', y')² < c² for one of the assignments of
+    /// (i, i') to (s, t), so each distance the two fronts must get right at i or i' is below
+    /// √(c² − e²), e being κ times the shortest of the four straight lines from i and i' to s
+    /// and t, less the margin ([`PairBound`]'s rule). A front is exact within any radius it
+    /// runs unconfined. O(#irregular).
+    fn irregular_reach(&self, s: u32, t: u32) -> f64 {
+        let (xs, xt) = (self.positions[s as usize], self.positions[t as usize]);
+        let (cs, ct) = (self.components[s as usize], self.components[t as usize]);
+        let d = |a: [f64; 3], b: [f64; 3]| crate::vec3::distance(a, b);
+        let mut reach = 0.0f64;
+        for &i in &self.irregular {
+            let i = i as usize;
+            let (h, c) = (self.margin[i], self.components[i]);
+            let cap = self.dl[i] + h;
+            if cap <= reach || (c != cs && c != ct) {
+                continue;
+            }
+            let (xi, xp) = (self.positions[i], self.partner_positions[i]);
+            let nearest = d(xi, xs).min(d(xi, xt)).min(d(xp, xs)).min(d(xp, xt));
+            let e = (PARTNER_WEIGHT * (nearest - h)).max(0.0);
+            if e < cap {
+                reach = reach.max((cap * cap - e * e).sqrt());
+            }
+        }
+        reach
     }
 
     /// Lowers D̃_l(i) to the distance to the new pair if smaller (eq 6), relabelling i.
