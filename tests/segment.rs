@@ -709,3 +709,81 @@ fn naive_and_fast_agree_with_a_derived_map_of_a_scan() {
     assert!(derived.n_unmatched > 100, "{}", derived.n_unmatched);
     assert_modes_agree(&mesh, derived.map.as_slice(), 50, vec![], 0);
 }
+
+/// The sphere and mirrored specks with the map of a mirror plane that misses the sphere's
+/// centre: many vertices keep themselves, scattered, and cut the sphere into many sides; both
+/// modes must still measure the same distances (pairs on two sides are measured through those
+/// vertices only when they split the mesh into two mirror halves).
+#[test]
+fn naive_and_fast_agree_with_a_plane_off_the_centre() {
+    use meshpatch::symmetry::{derive_from_plane, Plane};
+    let (mesh, _) = sphere_and_specks(true);
+    for off in [0.1, 0.3] {
+        let plane = Plane::through([off, 0.0, 0.0], [1.0, 0.2, 0.0]).expect("plane");
+        let derived = derive_from_plane(&mesh, &plane, &Default::default());
+        assert!(derived.map.n_self_symmetric() > 20);
+        for (n, seed) in [(12, 0), (45, 2), (90, 5)] {
+            assert_modes_agree(&mesh, derived.map.as_slice(), n, vec![], seed);
+        }
+    }
+}
+
+/// A unit sphere and up to 29 small spheres beside it (radius 0.02–0.5, x in 1.2..3), most
+/// mirrored about x = 0 (some with jitter), drawn from `seed`: a scan-like scene whose mirror
+/// map through the centroid leaves scattered vertices to themselves.
+fn random_scene(seed: u64) -> TriMesh {
+    use rand_chacha::rand_core::{RngCore, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut uniform = move || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+    let mut positions: Vec<[f64; 3]> = Vec::new();
+    let mut tris: Vec<[u32; 3]> = Vec::new();
+    let mut add = |m: &TriMesh, f: &dyn Fn([f64; 3]) -> [f64; 3], flip: bool| {
+        let base = positions.len() as u32;
+        positions.extend(m.positions().iter().map(|&p| f(p)));
+        tris.extend(m.triangles().iter().map(|t| {
+            let t = t.map(|v| v + base);
+            if flip {
+                [t[0], t[2], t[1]]
+            } else {
+                t
+            }
+        }));
+    };
+    add(&shapes::icosphere(3, 1.0), &|p| p, false);
+    for _ in 0..1 + (uniform() * 29.0) as usize {
+        let r = 0.02 + 0.48 * uniform();
+        let c = [
+            1.2 + 1.8 * uniform(),
+            6.0 * uniform() - 3.0,
+            6.0 * uniform() - 3.0,
+        ];
+        let speck = shapes::icosphere((uniform() * 3.0) as u32, r);
+        add(&speck, &|p| [p[0] + c[0], p[1] + c[1], p[2] + c[2]], false);
+        if uniform() < 0.7 {
+            let j = if uniform() < 0.3 { 0.002 } else { 0.0 };
+            add(
+                &speck,
+                &|p| [-(p[0] + c[0]) + j, p[1] + c[1] - j, p[2] + c[2]],
+                true,
+            );
+        }
+    }
+    if uniform() < 0.5 {
+        for p in &mut positions {
+            *p = p.map(|x| x + 0.002 * (uniform() - 0.5));
+        }
+    }
+    TriMesh::new(positions, tris).expect("valid")
+}
+
+#[test]
+fn naive_and_fast_agree_on_random_scenes_with_derived_maps() {
+    use meshpatch::symmetry::{derive_from_plane, Axis, Plane};
+    for seed in 0..12u64 {
+        let mesh = random_scene(seed);
+        let plane = Plane::axis(Axis::X, &mesh);
+        let map = derive_from_plane(&mesh, &plane, &Default::default()).map;
+        let n = 3 + (7 * seed as usize) % 40;
+        assert_modes_agree(&mesh, map.as_slice(), n, vec![], seed);
+    }
+}

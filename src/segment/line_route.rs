@@ -48,6 +48,8 @@ pub(crate) struct LineRoute<'a> {
     margin: &'a [f64],
     /// Absolute slack of the budget (mesh units).
     abs_slack: f64,
+    /// Whether pairs on two sides are measured through L ([`LineRoute::set_mirror_halves`]).
+    mirror_halves: bool,
 }
 
 impl<'a> LineRoute<'a> {
@@ -63,13 +65,25 @@ impl<'a> LineRoute<'a> {
             upper: vec![f64::INFINITY; n],
             margin,
             abs_slack,
+            mirror_halves: true,
         }
     }
 
-    /// Whether L separates `i` from its partner `j`.
+    /// Whether L separates `i` from its partner `j`, so that D(i, j) is measured through L:
+    /// only when L splits the mesh into two mirror halves ([`LineRoute::mirror_halves`]).
     pub fn separates(&self, i: u32, j: u32) -> bool {
         let (a, b) = (self.side[i as usize], self.side[j as usize]);
-        a != NONE && b != NONE && a != b
+        self.mirror_halves && a != NONE && b != NONE && a != b
+    }
+
+    /// Measures through L only if `halves` (L splits the mesh into two halves that the map
+    /// exchanges, [`Halves::masks`]): then a shortest path between partners crosses L from one
+    /// half to the other, which the two fronts confined to their sides find. Where the
+    /// self-symmetric vertices are scattered (a map that is not a mirror: vertices left mapped
+    /// to themselves), they cut the mesh into many sides, a path may cross several of them,
+    /// and the direct front is used instead. Default `true`.
+    pub fn set_mirror_halves(&mut self, halves: bool) {
+        self.mirror_halves = halves;
     }
 
     /// Enables pruning with g = D(·, L) (#V, mesh units, from one mixed front from all of L).
