@@ -21,8 +21,9 @@
 //! largest pair distance apart; more near the line, where meeting at a line vertex rather than
 //! inside a line edge matters; docs/benchmarks.md).
 //!
-//! Pairs that L does not separate (no line, a line with gaps, partners on one side) keep the
-//! single front from i to i' ([`super::pairwise`]).
+//! Pairs that L does not separate (no line, a line with gaps, partners on one side, or
+//! self-symmetric vertices that do not split the mesh into two mirror halves) keep the single
+//! front from i to i' ([`super::pairwise`]).
 
 use super::fronts::Marcher;
 use crate::geodesic::{FmmOptions, GeodesicError, Prune, Remaining, Source, Workspace};
