@@ -237,7 +237,8 @@ pub fn mirror_warning(mirror: Mirror, d: &DerivedSymmetry) -> Option<String> {
 pub fn unpaired_warning(mirror: Mirror, d: &DerivedSymmetry) -> Option<String> {
     (d.n_unpaired_components > 0).then(|| {
         format!(
-            "mirror {mirror}: {} pair(s) of mirror components do not match vertex for vertex;              they are segmented as unpaired components (their patches are not mirrored)",
+            "mirror {mirror}: {} pair(s) of mirror components do not match vertex for vertex; \
+             they are segmented as unpaired components (their patches are not mirrored)",
             d.n_unpaired_components
         )
     })

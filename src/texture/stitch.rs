@@ -182,8 +182,9 @@ pub struct StitchInputs<'a> {
 /// Stitches one texture with `method` (module doc). Unobserved vertices: the non-Poisson
 /// methods give them the mean observed colour; the Poisson methods fill them smoothly (zero
 /// gradients). The patch methods colour a component that got no patch from its least-angle
-/// views, like best-vertex and vertex-poisson. Cost: O(#V · views) for the baselines, plus the patch memberships for the patch
-/// methods, plus three CG solves (O(nnz) per iteration) for the Poisson methods. Errors:
+/// views, like best-vertex and vertex-poisson. Cost: O(#V · views) for the baselines, plus
+/// the patch memberships for the patch methods, plus three CG solves (O(nnz) per iteration)
+/// for the Poisson methods. Errors:
 /// [`TextureError::Option`] when `opts` fails [`StitchOptions::check`] (before any work).
 pub fn stitch(
     inputs: &StitchInputs,
