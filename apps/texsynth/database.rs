@@ -64,14 +64,18 @@ pub(crate) fn build_database(
 }
 
 /// The map derived from a mirror plane, reported with its error (and a warning when the
-/// mesh does not fit the plane).
+/// mesh does not fit the plane, or when mirror components were left unpaired).
 pub(crate) fn derive(mesh: &TriMesh, mirror: Mirror) -> SymmetryMap {
     let d = common::derive_mirror(mesh, mirror);
     eprintln!(
         "texsynth: mirror {mirror}: median error {:.2e}, max {:.2e} of the diagonal, {} unmatched",
         d.median_error, d.max_error, d.n_unmatched
     );
-    if let Some(warning) = common::mirror_warning(mirror, &d) {
+    let warnings = [
+        common::mirror_warning(mirror, &d),
+        common::unpaired_warning(mirror, &d),
+    ];
+    for warning in warnings.into_iter().flatten() {
         eprintln!("texsynth: warning: {warning}");
     }
     d.map
