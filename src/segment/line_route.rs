@@ -71,7 +71,7 @@ impl<'a> LineRoute<'a> {
     }
 
     /// Whether L separates `i` from its partner `j`, so that D(i, j) is measured through L:
-    /// only when L splits the mesh into two mirror halves ([`LineRoute::mirror_halves`]).
+    /// only when L splits the mesh into two mirror halves ([`LineRoute::set_mirror_halves`]).
     pub fn separates(&self, i: u32, j: u32) -> bool {
         let (a, b) = (self.side[i as usize], self.side[j as usize]);
         self.mirror_halves && a != NONE && b != NONE && a != b

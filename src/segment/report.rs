@@ -147,3 +147,36 @@ pub fn coverage(mesh: &TriMesh, labels: &[u32], centres: &[u32]) -> Coverage {
             .count(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn coverage_of_a_square_and_a_speck() {
+        // The unit square (two triangles, area 1) and a right triangle of legs 0.1 (area
+        // 0.005) beside it. Two patches on the square: the speck has none.
+        let mesh = TriMesh::new(
+            vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [1.0, 1.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [3.0, 0.0, 0.0],
+                [3.1, 0.0, 0.0],
+                [3.0, 0.1, 0.0],
+            ],
+            vec![[0, 1, 2], [0, 2, 3], [4, 5, 6]],
+        )
+        .expect("valid");
+        let labels = [0, 0, 1, 1, NONE, NONE, NONE];
+        let c = coverage(&mesh, &labels, &[0, 2]);
+        assert_eq!((c.unpatched_components, c.unpatched_vertices), (1, 3));
+        assert!((c.unpatched_area - 0.005 / 1.005).abs() < 1e-12);
+        assert_eq!(c.small_component_patches, 0);
+        // A third patch on the speck: 0.005 < ¼ · 1.005 / 3, a patch on a small component.
+        let labels = [0, 0, 1, 1, 2, 2, 2];
+        let c = coverage(&mesh, &labels, &[0, 2, 4]);
+        assert_eq!((c.unpatched_components, c.small_component_patches), (0, 1));
+    }
+}
