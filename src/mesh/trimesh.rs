@@ -165,6 +165,15 @@ impl TriMesh {
     pub fn n_components(&self) -> usize {
         self.n_components
     }
+    /// Surface area of each connected component (the sum of its vertices' barycentric areas),
+    /// `n_components()` entries. O(#V).
+    pub fn component_areas(&self) -> Vec<f64> {
+        let mut area = vec![0.0; self.n_components];
+        for (v, &c) in self.component.iter().enumerate() {
+            area[c as usize] += self.vertex_areas[v];
+        }
+        area
+    }
     /// Face areas, #F, in squared position units.
     pub fn face_areas(&self) -> &[f64] {
         &self.face_areas

@@ -18,15 +18,15 @@
 //! Measured on the ICT face (56 components, `--mirror auto`): SU 6.1% at M = 20 and 5.1% at
 //! M = 40, where one sample per component first left the face with 6 of 40 patches (SU 80%).
 
+use super::sets::IndexSets;
+
 /// The unsampled components and their keys K_c (see the module doc).
-pub(crate) struct ComponentQueue {
+pub(crate) struct ComponentQueue<'a> {
     /// Component of each vertex, #V.
-    component: Vec<u32>,
-    /// CSR over components: the candidate vertices of component c are
-    /// `candidates[offsets[c]..offsets[c + 1]]`, in increasing order.
-    offsets: Vec<usize>,
-    candidates: Vec<u32>,
-    /// K_c per component (0 for a component without candidates).
+    component: &'a [u32],
+    /// The candidate vertices of each component, in increasing order.
+    candidates: IndexSets,
+    /// K_c per component.
     key: Vec<f64>,
     sampled: Vec<bool>,
     /// Samples it takes to give every component with candidates one: 2 for a component with
@@ -35,37 +35,24 @@ pub(crate) struct ComponentQueue {
     cover_cost: usize,
 }
 
-impl ComponentQueue {
-    /// The queue over `components` (#V, ids in `0..n_components`), with the vertices for
-    /// which `is_candidate` holds (one per symmetric pair, on a face), the symmetry map
-    /// `partner` (#V) and keys from the `vertex_areas` (#V, barycentric). O(#V).
+impl<'a> ComponentQueue<'a> {
+    /// The queue over `components` (#V, ids in `0..areas.len()`), with the vertices for which
+    /// `is_candidate` holds (one per symmetric pair, on a face), the symmetry map `partner`
+    /// (#V) and keys from the component `areas` ([`crate::TriMesh::component_areas`]). O(#V).
     pub fn new(
-        components: &[u32],
-        n_components: usize,
-        vertex_areas: &[f64],
+        components: &'a [u32],
+        areas: &[f64],
         partner: &[u32],
         is_candidate: impl Fn(usize) -> bool,
-    ) -> ComponentQueue {
-        let mut offsets = vec![0usize; n_components + 1];
-        let candidate: Vec<bool> = (0..components.len()).map(is_candidate).collect();
-        for (v, &c) in components.iter().enumerate() {
-            offsets[c as usize + 1] += usize::from(candidate[v]);
-        }
-        for c in 0..n_components {
-            offsets[c + 1] += offsets[c];
-        }
-        let mut fill = offsets.clone();
-        let mut candidates = vec![0u32; offsets[n_components]];
-        for (v, &c) in components.iter().enumerate() {
-            if candidate[v] {
-                candidates[fill[c as usize]] = v as u32;
-                fill[c as usize] += 1;
-            }
-        }
-        let key = area_keys(components, n_components, vertex_areas);
-        let cover_cost = (0..n_components)
+    ) -> ComponentQueue<'a> {
+        let pairs = (0..components.len())
+            .filter(|&v| is_candidate(v))
+            .map(|v| (components[v], v as u32))
+            .collect();
+        let candidates = IndexSets::from_pairs(areas.len(), pairs);
+        let cover_cost = (0..candidates.len())
             .map(|c| {
-                let own = &candidates[offsets[c]..offsets[c + 1]];
+                let own = candidates.set(c);
                 match own.iter().any(|&v| partner[v as usize] != v) {
                     true => 2,
                     false => usize::from(!own.is_empty()),
@@ -73,11 +60,10 @@ impl ComponentQueue {
             })
             .sum();
         ComponentQueue {
-            component: components.to_vec(),
-            offsets,
+            component: components,
             candidates,
-            key,
-            sampled: vec![false; n_components],
+            key: areas.iter().map(|&a| disc_key(a)).collect(),
+            sampled: vec![false; areas.len()],
             cover_cost,
         }
     }
@@ -88,19 +74,15 @@ impl ComponentQueue {
         self.cover_cost
     }
 
-    /// Marks the component of vertex `v` sampled; returns the positions of its candidates
-    /// (for [`ComponentQueue::candidate`]) when it was not yet.
-    pub fn mark_sampled(&mut self, v: u32) -> Option<std::ops::Range<usize>> {
+    /// Marks the component of vertex `v` sampled; returns it when it was not yet.
+    pub fn mark_sampled(&mut self, v: u32) -> Option<usize> {
         let c = self.component[v as usize] as usize;
-        if std::mem::replace(&mut self.sampled[c], true) {
-            return None;
-        }
-        Some(self.offsets[c]..self.offsets[c + 1])
+        (!std::mem::replace(&mut self.sampled[c], true)).then_some(c)
     }
 
-    /// The candidate at position `k` of the candidate list.
-    pub fn candidate(&self, k: usize) -> u32 {
-        self.candidates[k]
+    /// The candidate vertices of component `c`, sorted.
+    pub fn candidates(&self, c: usize) -> &[u32] {
+        self.candidates.set(c)
     }
 
     /// Whether the component of vertex `v` has a sample.
@@ -118,27 +100,19 @@ impl ComponentQueue {
     pub fn best(&self) -> Option<(f64, &[u32])> {
         let mut best: Option<(f64, usize)> = None;
         for c in 0..self.sampled.len() {
-            let empty = self.offsets[c + 1] == self.offsets[c];
-            if self.sampled[c] || empty {
+            if self.sampled[c] || self.candidates.set(c).is_empty() {
                 continue;
             }
             if best.is_none_or(|(k, _)| self.key[c] > k) {
                 best = Some((self.key[c], c));
             }
         }
-        best.map(|(k, c)| (k, &self.candidates[self.offsets[c]..self.offsets[c + 1]]))
+        best.map(|(k, c)| (k, self.candidates.set(c)))
     }
 }
 
-/// K_c = √2 · √(A_c / π) for each component (see the module doc): A_c is the area of its
-/// faces (the sum of its vertices' barycentric areas). Depends only on areas, so a rigid motion
-/// leaves it unchanged up to rounding. O(#V).
-fn area_keys(components: &[u32], n_components: usize, vertex_areas: &[f64]) -> Vec<f64> {
-    let mut area = vec![0.0f64; n_components];
-    for (v, &c) in components.iter().enumerate() {
-        area[c as usize] += vertex_areas[v];
-    }
-    area.iter()
-        .map(|a| std::f64::consts::SQRT_2 * (a / std::f64::consts::PI).sqrt())
-        .collect()
+/// K_c = √2 · √(A_c / π) for a component of area `area` (see the module doc). Depends only on
+/// areas, so a rigid motion leaves it unchanged up to rounding.
+fn disc_key(area: f64) -> f64 {
+    std::f64::consts::SQRT_2 * (area / std::f64::consts::PI).sqrt()
 }

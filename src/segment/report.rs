@@ -124,14 +124,14 @@ pub struct Coverage {
 /// unlabelled) and `centres`. O(#V).
 pub fn coverage(mesh: &TriMesh, labels: &[u32], centres: &[u32]) -> Coverage {
     let nc = mesh.n_components();
+    let area = mesh.component_areas();
     let (mut labelled, mut faced) = (vec![false; nc], vec![false; nc]);
-    let (mut vertices, mut area) = (vec![0usize; nc], vec![0.0f64; nc]);
+    let mut vertices = vec![0usize; nc];
     for (v, &c) in mesh.components().iter().enumerate() {
         let c = c as usize;
         labelled[c] |= labels[v] != NONE;
         faced[c] |= !mesh.vertex_faces(v as u32).is_empty();
         vertices[c] += 1;
-        area[c] += mesh.vertex_areas()[v];
     }
     let total: f64 = area.iter().sum();
     let left: Vec<usize> = (0..nc).filter(|&c| faced[c] && !labelled[c]).collect();

@@ -326,7 +326,7 @@ struct Fps<'a> {
     heap: BinaryHeap<(u64, bool, Reverse<u32>)>,
     heap_valid: bool,
     /// The components without a sample ([`super::components`]).
-    unsampled: ComponentQueue,
+    unsampled: ComponentQueue<'a>,
     /// Vertices where the map is far from an isometry ([`irregular_vertices`]).
     irregular: Vec<u32>,
     /// More components than samples: unsampled components compete by size, their candidates
@@ -353,8 +353,7 @@ impl<'a> Fps<'a> {
             .collect();
         let unsampled = ComponentQueue::new(
             mesh.components(),
-            mesh.n_components(),
-            mesh.vertex_areas(),
+            &mesh.component_areas(),
             partner,
             |i| {
                 let j = partner[i] as usize;
@@ -661,12 +660,12 @@ impl<'a> Fps<'a> {
     /// Marks the component of sample `v` sampled; under the size rule its candidates join the
     /// heap the first time (the fronts have just given them finite keys).
     fn mark_sampled(&mut self, v: u32) {
-        let Some(candidates) = self.unsampled.mark_sampled(v) else {
+        let Some(c) = self.unsampled.mark_sampled(v) else {
             return;
         };
         if self.by_size && self.heap_valid {
-            for k in candidates {
-                self.queue(self.unsampled.candidate(k));
+            for k in 0..self.unsampled.candidates(c).len() {
+                self.queue(self.unsampled.candidates(c)[k]);
             }
         }
     }
