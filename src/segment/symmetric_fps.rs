@@ -351,15 +351,11 @@ impl<'a> Fps<'a> {
         let referenced: Vec<bool> = (0..n as u32)
             .map(|v| !mesh.vertex_faces(v).is_empty())
             .collect();
-        let unsampled = ComponentQueue::new(
-            mesh.components(),
-            &mesh.component_areas(),
-            partner,
-            |i| {
+        let unsampled =
+            ComponentQueue::new(mesh.components(), &mesh.component_areas(), partner, |i| {
                 let j = partner[i] as usize;
                 j >= i && referenced[i] && referenced[j]
-            },
-        );
+            });
         let by_size = unsampled.cover_cost() > o.n_samples;
         let pairwise = Pairwise::new(
             partner,
