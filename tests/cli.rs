@@ -1066,3 +1066,68 @@ fn segment_warns_about_components_too_small_for_a_patch() {
         "{err}"
     );
 }
+
+/// `meshpatch args` with standard output a pipe whose reader has already gone (as when
+/// `| head -1` has what it wanted).
+fn meshpatch_into_closed_pipe(args: &[&str]) -> Output {
+    let (reader, writer) = std::io::pipe().expect("a pipe");
+    drop(reader);
+    Command::new(env!("CARGO_BIN_EXE_meshpatch"))
+        .args(args)
+        .stdout(writer)
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .expect("the binary runs")
+}
+
+#[test]
+fn a_closed_output_pipe_ends_quietly() {
+    for args in [&["info"][..], &["info", "--json"]] {
+        let out = meshpatch_into_closed_pipe(args);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{args:?}: {}",
+            text(&out.stderr)
+        );
+        let err = text(&out.stderr);
+        assert!(!err.contains("panicked") && !err.contains("error"), "{err}");
+    }
+}
+
+#[test]
+fn a_full_disk_on_standard_output_is_an_error() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        println!("skipped: no /dev/full on this system");
+        return;
+    };
+    let out = Command::new(env!("CARGO_BIN_EXE_meshpatch"))
+        .arg("info")
+        .stdout(full)
+        .output()
+        .expect("the binary runs");
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("cannot write to standard output"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn an_unwritable_standard_error_does_not_stop_a_run() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        println!("skipped: no /dev/full on this system");
+        return;
+    };
+    let dir = temp_dir("full-stderr");
+    let outdir = dir.join("out");
+    let out = Command::new(env!("CARGO_BIN_EXE_meshpatch"))
+        .args(["segment", "-M", "12", "--no-preview", "-o"])
+        .arg(&outdir)
+        .stderr(full)
+        .output()
+        .expect("the binary runs");
+    assert_eq!(out.status.code(), Some(0));
+    assert!(outdir.join("patches.json").is_file());
+    assert!(outdir.join("labels.txt").is_file());
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -14,7 +14,9 @@ use meshpatch::timings::Timings;
 use meshpatch::TriMesh;
 use std::path::{Path, PathBuf};
 
+pub mod console;
 mod outputs;
+pub(crate) use console::note;
 pub use outputs::{check_output_dir, Outputs};
 
 /// Resolution of the built-in default mesh (the symmetric creature).
@@ -42,7 +44,7 @@ pub fn load_mesh(path: Option<&Path>, weld: bool, timings: &mut Timings) -> Resu
     let loaded = timings.time("load", || match path {
         Some(p) => io::read_mesh(p).map_err(anyhow::Error::from),
         None => {
-            eprintln!(
+            note!(
                 "{}: no mesh given, using the built-in symmetric creature",
                 env!("CARGO_BIN_NAME")
             );
@@ -76,7 +78,7 @@ pub fn loaded(mesh: meshpatch::TriMesh) -> LoadedMesh {
 /// Prints each warning of `loaded` on stderr, prefixed with the input's name.
 pub fn print_warnings(name: &str, loaded: &LoadedMesh) {
     for w in &loaded.warnings {
-        eprintln!("{}: warning: {name}: {w}", env!("CARGO_BIN_NAME"));
+        note!("{}: warning: {name}: {w}", env!("CARGO_BIN_NAME"));
     }
 }
 
@@ -91,7 +93,7 @@ pub fn input_name(path: Option<&Path>) -> String {
 /// Prints the `--timings` JSON line on stderr when `enabled`.
 pub fn report_timings(enabled: bool, timings: &Timings) {
     if enabled {
-        eprintln!("{}", timings.to_json());
+        note!("{}", timings.to_json());
     }
 }
 

@@ -5,6 +5,7 @@
 //! (a handler deletes the temporaries); [`check_output_dir`] says before the work when the
 //! output folder cannot be one.
 
+use super::note;
 use anyhow::{Context, Result};
 use meshpatch::mesh::io::StagedFiles;
 use meshpatch::MeshError;
@@ -37,7 +38,7 @@ fn install_handler() {
                     let _ = std::fs::remove_dir(dir);
                 }
             }
-            eprintln!("{}: interrupted; no output written", env!("CARGO_BIN_NAME"));
+            note!("{}: interrupted; no output written", env!("CARGO_BIN_NAME"));
             std::process::exit(130);
         });
     });

@@ -4,6 +4,7 @@
 //! and the plots are library code (`meshpatch::eval`).
 
 use crate::common;
+use crate::common::note;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use meshpatch::eval::plots::{growing_curves, line_plot, su_vs_m_curves};
@@ -84,7 +85,7 @@ pub fn run(args: Args) -> Result<()> {
     opts.check()?;
     let dataset = args.dataset.clone().unwrap_or_default();
     let entries = read_dataset(&dataset)?;
-    eprintln!(
+    note!(
         "meshpatch: evaluating {} meshes of {}",
         entries.len(),
         dataset.display()
@@ -102,7 +103,7 @@ pub fn run(args: Args) -> Result<()> {
     outputs.stage(&args.output.join("results.csv"), to_csv(&rows).as_bytes())?;
     stage_tables_and_plots(&mut outputs, &args, &rows, Some(wall))?;
     outputs.commit()?;
-    eprintln!(
+    note!(
         "meshpatch: {} rows in {wall:.1} s; wrote {}",
         rows.len(),
         args.output.display()

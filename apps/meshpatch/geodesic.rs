@@ -2,6 +2,7 @@
 //! column or as a PLY with a colour ramp and the scalar fields.
 
 use crate::common;
+use crate::common::note;
 use anyhow::{bail, Result};
 use meshpatch::color::scalar_colors;
 use meshpatch::geodesic::{fast_marching, FmmGeometry, FmmOptions, Source, UpdateRule, Workspace};
@@ -86,7 +87,7 @@ pub fn run(args: Args) -> Result<()> {
     })?;
     let distances = ws.distances().to_vec();
     let reached = distances.iter().filter(|d| d.is_finite()).count();
-    eprintln!(
+    note!(
         "meshpatch: {name}: {reached} of {} vertices reached, {} visited",
         mesh.n_vertices(),
         stats.visited

@@ -4,6 +4,7 @@ use crate::common;
 use anyhow::Result;
 use meshpatch::mesh::summarize;
 use meshpatch::timings::Timings;
+use std::fmt::Write;
 use std::path::PathBuf;
 
 /// Arguments of `meshpatch info`.
@@ -29,47 +30,53 @@ pub fn run(args: Args) -> Result<()> {
     let loaded = common::load_mesh(args.mesh.as_deref(), args.weld, &mut timings)?;
     let s = timings.time("summary", || summarize(&loaded.mesh));
     let warnings: Vec<String> = loaded.warnings.iter().map(|w| w.to_string()).collect();
+    let mut text = String::new();
     if args.json {
         let mut v = serde_json::to_value(&s)?;
         v["mesh"] = name.clone().into();
         v["warnings"] = warnings.clone().into();
-        println!("{v}");
+        writeln!(text, "{v}")?;
     } else {
         let genus = s
             .genus
             .map_or("undefined (non-manifold)".to_string(), |g| g.to_string());
-        println!("mesh: {name}");
-        println!("vertices: {}", s.vertices);
-        println!("faces: {}", s.faces);
-        println!("edges: {}", s.edges);
-        println!(
+        writeln!(text, "mesh: {name}")?;
+        writeln!(text, "vertices: {}", s.vertices)?;
+        writeln!(text, "faces: {}", s.faces)?;
+        writeln!(text, "edges: {}", s.edges)?;
+        writeln!(
+            text,
             "boundary: {} edges in {} loops",
             s.boundary_edges, s.boundary_loops
-        );
-        println!("components: {}", s.components);
-        println!(
+        )?;
+        writeln!(text, "components: {}", s.components)?;
+        writeln!(
+            text,
             "euler characteristic: {}, genus: {genus}",
             s.euler_characteristic
-        );
-        println!("area: {}", meshpatch::options::number(s.area));
-        println!(
+        )?;
+        writeln!(text, "area: {}", meshpatch::options::number(s.area))?;
+        writeln!(
+            text,
             "bounding box: {:?} .. {:?} (diagonal {})",
             s.bbox_min,
             s.bbox_max,
             meshpatch::options::number(s.diagonal)
-        );
+        )?;
         let a = &loaded.attributes;
-        println!(
+        writeln!(
+            text,
             "attributes: colours {}, vertex UVs {}, corner UVs {}",
             yes(a.vertex_colors.is_some()),
             yes(a.vertex_uvs.is_some()),
             yes(a.corner_uvs.is_some())
-        );
-        println!("warnings: {}", warnings.len());
+        )?;
+        writeln!(text, "warnings: {}", warnings.len())?;
         for w in &warnings {
-            println!("  warning: {w}");
+            writeln!(text, "  warning: {w}")?;
         }
     }
+    common::console::print_out(&text)?;
     common::report_timings(args.timings, &timings);
     Ok(())
 }

@@ -41,11 +41,5 @@ fn main() -> ExitCode {
         Command::Geodesic(args) => geodesic::run(args),
         Command::Eval(args) => eval::run(args),
     };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("meshpatch: error: {}", common::error_message(&e));
-            ExitCode::FAILURE
-        }
-    }
+    common::console::exit_code("meshpatch", result)
 }

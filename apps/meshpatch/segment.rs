@@ -2,6 +2,7 @@
 //! §3–§5.1), written as `patches.json`, `labels.txt`, `patches.ply` and `preview.png`.
 
 use crate::common;
+use crate::common::note;
 use anyhow::{Context, Result};
 use common::Mirror;
 use meshpatch::eval::{segment_with, Method};
@@ -117,7 +118,7 @@ pub fn run(args: Args) -> Result<()> {
         .then(|| meshpatch::shapes::creature(common::DEFAULT_RESOLUTION));
     let loaded = match &builtin {
         Some(shape) => {
-            eprintln!("meshpatch: no mesh given, using the built-in symmetric creature");
+            note!("meshpatch: no mesh given, using the built-in symmetric creature");
             common::loaded(shape.mesh.clone())
         }
         None => common::load_mesh(args.mesh.as_deref(), args.weld, &mut timings)?,
@@ -142,7 +143,7 @@ pub fn run(args: Args) -> Result<()> {
     bar.finish_and_clear();
     let cover = report::coverage(&loaded.mesh, &seg.sampling.labels, &seg.patches.centres);
     if cover.unpatched_components > 0 {
-        eprintln!(
+        note!(
             "meshpatch: warning: {name}: {} of {} components ({} vertices, {:.2}% of the area) \
              got no patch: there are more components than patches, and these are too small for \
              one at this -M (labelled -1)",
@@ -153,7 +154,7 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     if cover.small_component_patches > 0 {
-        eprintln!(
+        note!(
             "meshpatch: warning: {name}: {} of {} patches lie on components smaller than a \
              quarter of a patch (every component gets a patch when -M allows it); removing \
              small components (floaters) makes the other patches more uniform",
@@ -164,7 +165,7 @@ pub fn run(args: Args) -> Result<()> {
     for (stage, secs) in seg.timings.stages() {
         timings.add(stage, *secs);
     }
-    eprintln!(
+    note!(
         "meshpatch: {name}: {} patches, SU {:.2}% core / {:.2}% grown, SS {:.2}% grown",
         seg.patches.len(),
         100.0 * seg.su_core,
@@ -175,7 +176,7 @@ pub fn run(args: Args) -> Result<()> {
     timings.time("write", || {
         write_outputs(&args, &name, &loaded, &symmetry, &opts, methods, &seg)
     })?;
-    eprintln!("meshpatch: wrote {}", args.output.display());
+    note!("meshpatch: wrote {}", args.output.display());
     common::report_timings(args.timings, &timings);
     Ok(())
 }
@@ -194,7 +195,7 @@ fn symmetry(
             common::component_warning(&map, mesh),
         ];
         for warning in warnings.into_iter().flatten() {
-            eprintln!("meshpatch: warning: {}: {warning}", path.display());
+            note!("meshpatch: warning: {}: {warning}", path.display());
         }
         return Ok(SymmetrySource {
             description: json!({"source": "file", "file": path.display().to_string(),
@@ -210,7 +211,7 @@ fn symmetry(
             common::unpaired_warning(mirror, &derived),
         ];
         for warning in warnings.into_iter().flatten() {
-            eprintln!(
+            note!(
                 "meshpatch: warning: {}: {warning}",
                 common::input_name(args.mesh.as_deref())
             );
@@ -232,7 +233,7 @@ fn symmetry(
             map,
         });
     }
-    eprintln!("meshpatch: no --sym or --mirror given: segmenting without symmetry");
+    note!("meshpatch: no --sym or --mirror given: segmenting without symmetry");
     Ok(SymmetrySource {
         map: SymmetryMap::identity(mesh.n_vertices()),
         description: json!({"source": "none"}),
@@ -240,10 +241,14 @@ fn symmetry(
 }
 
 fn report_mirror(mirror: Mirror, d: &DerivedSymmetry) {
-    eprintln!(
+    note!(
         "meshpatch: mirror {mirror}: plane normal {:.4?} offset {:.6}, mirror error median {:.2e} \
          max {:.2e} of the diagonal, {} unmatched vertices",
-        d.plane.normal, d.plane.offset, d.median_error, d.max_error, d.n_unmatched
+        d.plane.normal,
+        d.plane.offset,
+        d.median_error,
+        d.max_error,
+        d.n_unmatched
     );
 }
 

@@ -42,7 +42,7 @@ pub(crate) fn evaluate(a: EvaluateArgs) -> Result<()> {
         prepared.leave_one_out(mesh, &cams, &imgs, &held, &Method::ALL, &sopts)
     })?;
     let names: Vec<String> = held.iter().map(|&h| views[kept[h]].name.clone()).collect();
-    print!("{}", held_out_table(&names, &held, &scores, &Method::ALL));
+    common::console::print_out(&held_out_table(&names, &held, &scores, &Method::ALL))?;
     common::report_timings(a.common.timings, &timings);
     Ok(())
 }

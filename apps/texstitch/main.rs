@@ -32,11 +32,5 @@ fn main() -> ExitCode {
             )),
         },
     };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("texstitch: error: {}", common::error_message(&e));
-            ExitCode::FAILURE
-        }
-    }
+    common::console::exit_code("texstitch", result)
 }

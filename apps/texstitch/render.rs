@@ -2,6 +2,7 @@
 
 use crate::args::RenderArgs;
 use crate::common;
+use crate::common::note;
 use anyhow::{bail, Context, Result};
 use meshpatch::mesh::io::read_mesh;
 use meshpatch::synthesis::database::corner_uvs;
@@ -29,7 +30,7 @@ pub(crate) fn render_views(a: RenderArgs) -> Result<()> {
         outputs.stage(&a.output.join(name), bytes)?;
     }
     outputs.commit()?;
-    eprintln!(
+    note!(
         "texstitch: wrote {} views and cameras.json to {}",
         scene.images.len(),
         a.output.display()

@@ -3,6 +3,7 @@
 
 use crate::args::{options, Common, StitchArgs};
 use crate::common;
+use crate::common::note;
 use anyhow::{bail, Context, Result};
 use meshpatch::mesh::io::read_mesh;
 use meshpatch::synthesis::database::corner_uvs;
@@ -40,7 +41,7 @@ pub(crate) fn load_views(
     let mut images = Vec::with_capacity(loaded.len());
     for (image, warning) in loaded {
         if let Some(w) = warning {
-            eprintln!("texstitch: warning: {w}");
+            note!("texstitch: warning: {w}");
         }
         images.push(image);
     }
@@ -104,7 +105,7 @@ pub(crate) fn stitch_files(args: StitchArgs) -> Result<()> {
     let result = timings.time("stitch", || prepared.stitch(mesh, args.method, &sopts))?;
     if let (Some(solves), Some(solver)) = (&result.solves, result.solver) {
         for (ch, r) in ["R", "G", "B"].iter().zip(solves) {
-            eprintln!(
+            note!(
                 "texstitch: {} {ch}: {} iterations, relative residual {:.2e}{}",
                 solver.name(),
                 r.iterations,
@@ -132,10 +133,10 @@ pub(crate) fn stitch_files(args: StitchArgs) -> Result<()> {
         })
     })?;
     for w in &out.warnings {
-        eprintln!("texstitch: warning: {w}");
+        note!("texstitch: warning: {w}");
     }
     for (name, p) in &out.render_psnr {
-        eprintln!(
+        note!(
             "texstitch: render into {name}: PSNR {p:.2} dB inside the silhouette (and valid pixels)"
         );
     }
@@ -176,7 +177,7 @@ pub(crate) fn stitch_files(args: StitchArgs) -> Result<()> {
 /// vertex at most).
 pub(crate) fn note_patch_count(n_patches: usize, n_vertices: usize) {
     if n_patches > n_vertices {
-        eprintln!(
+        note!(
             "texstitch: note: -M {n_patches} is more than the {n_vertices} vertices of the \
              mesh: making {n_vertices} patches"
         );
@@ -190,16 +191,14 @@ fn print_stages(t: &Timings) {
         .iter()
         .map(|(s, v)| format!("{s} {v:.3} s"))
         .collect();
-    eprintln!("texstitch: {}", parts.join(", "));
+    note!("texstitch: {}", parts.join(", "));
 }
 
 /// `texstitch` without arguments: the built-in synthetic scene, scored per method.
 pub(crate) fn builtin(c: &Common) -> Result<()> {
     // Checked before the scene is rendered.
     let (popts, sopts) = options(c)?;
-    eprintln!(
-        "texstitch: no input given, running the built-in synthetic scene (creature, 8 views)"
-    );
+    note!("texstitch: no input given, running the built-in synthetic scene (creature, 8 views)");
     let mut timings = Timings::new();
     let scene = timings.time("render", builtin_scene)?;
     let bar = common::segment_progress_bar(0);
@@ -212,7 +211,7 @@ pub(crate) fn builtin(c: &Common) -> Result<()> {
         timings.add(stage, *s);
     }
     let scores = score_methods(&prepared, &scene, &Method::ALL, &sopts, &mut timings)?;
-    print!("{}", scores_table(&scores));
+    common::console::print_out(&scores_table(&scores))?;
     print_stages(&timings);
     common::report_timings(c.timings, &timings);
     Ok(())

@@ -3,6 +3,7 @@
 
 use crate::args::MakeArgs;
 use crate::common;
+use crate::common::note;
 use crate::common::Mirror;
 use anyhow::{bail, Context, Result};
 use meshpatch::mesh::io::parse_mesh;
@@ -70,16 +71,18 @@ pub(crate) fn build_database(
 /// mesh does not fit the plane, or when mirror components were left unpaired).
 pub(crate) fn derive(mesh: &TriMesh, mirror: Mirror) -> SymmetryMap {
     let d = common::derive_mirror(mesh, mirror);
-    eprintln!(
+    note!(
         "texsynth: mirror {mirror}: median error {:.2e}, max {:.2e} of the diagonal, {} unmatched",
-        d.median_error, d.max_error, d.n_unmatched
+        d.median_error,
+        d.max_error,
+        d.n_unmatched
     );
     let warnings = [
         common::mirror_warning(mirror, &d),
         common::unpaired_warning(mirror, &d),
     ];
     for warning in warnings.into_iter().flatten() {
-        eprintln!("texsynth: warning: {warning}");
+        note!("texsynth: warning: {warning}");
     }
     d.map
 }
@@ -113,7 +116,7 @@ pub(crate) fn make_database(args: &MakeArgs) -> Result<()> {
         )?;
         outputs.commit()
     })?;
-    eprintln!(
+    note!(
         "texsynth: wrote {} subjects ({} vertices) to {}",
         args.n,
         built.db.mesh.n_vertices(),

@@ -25,11 +25,5 @@ fn main() -> ExitCode {
         Some(Command::MakeDatabase(args)) => database::make_database(&args),
         None => synth::run(&cli.synth),
     };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("texsynth: error: {}", common::error_message(&e));
-            ExitCode::FAILURE
-        }
-    }
+    common::console::exit_code("texsynth", result)
 }

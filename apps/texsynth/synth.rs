@@ -3,6 +3,7 @@
 
 use crate::args::{synth_options, SynthArgs};
 use crate::common;
+use crate::common::note;
 use crate::common::Mirror;
 use crate::database::{build_database, derive};
 use anyhow::{Context, Result};
@@ -19,7 +20,7 @@ use std::path::Path;
 fn read_checked(path: &Path, mesh: &TriMesh) -> Result<SymmetryMap> {
     let map = read_symmetry_for(path, false, mesh)?;
     if let Some(warning) = common::stretch_warning(&map, mesh) {
-        eprintln!("texsynth: warning: {}: {warning}", path.display());
+        note!("texsynth: warning: {}: {warning}", path.display());
     }
     Ok(map)
 }
@@ -43,7 +44,7 @@ fn symmetry(args: &SynthArgs, mesh: &TriMesh) -> Result<SymmetryMap> {
             return read_checked(&p, mesh);
         }
     }
-    eprintln!("texsynth: no --sym, --mirror or symmetry.txt: synthesizing without symmetry");
+    note!("texsynth: no --sym, --mirror or symmetry.txt: synthesizing without symmetry");
     Ok(SymmetryMap::identity(mesh.n_vertices()))
 }
 
@@ -61,9 +62,7 @@ pub(crate) fn run(args: &SynthArgs) -> Result<()> {
             (db, sym)
         }
         None => {
-            eprintln!(
-                "texsynth: no database given: 12 procedural subjects on the built-in creature"
-            );
+            note!("texsynth: no database given: 12 procedural subjects on the built-in creature");
             let b = timings.time("generate", || build_database(&[], 12, 0, Mirror::Auto))?;
             let sym = match (&args.sym, &args.mirror) {
                 (None, None) => b.symmetry,
@@ -74,7 +73,7 @@ pub(crate) fn run(args: &SynthArgs) -> Result<()> {
     };
     let n_vertices = db.mesh.n_vertices();
     if args.patches > n_vertices {
-        eprintln!(
+        note!(
             "texsynth: note: -M {} is more than the {n_vertices} vertices of the mean shape: \
              making {n_vertices} patches",
             args.patches
@@ -91,7 +90,7 @@ pub(crate) fn run(args: &SynthArgs) -> Result<()> {
         timings.add(stage, *secs);
     }
     let quality = timings.time("quality", || evaluate(&db, &target, &synthesis));
-    eprintln!(
+    note!(
         "texsynth: {} patches from {} subjects; high-frequency energy target {:.3e}, result \
          {:.3e}, database {:.3e}; {} seam edges, disagreement {:.3e}; low-pass difference {:.4}",
         synthesis.subject.len(),
@@ -137,7 +136,7 @@ pub(crate) fn run(args: &SynthArgs) -> Result<()> {
         }
         outputs.commit()
     })?;
-    eprintln!("texsynth: wrote {}", args.output.display());
+    note!("texsynth: wrote {}", args.output.display());
     common::report_timings(args.timings, &timings);
     Ok(())
 }

@@ -1,0 +1,56 @@
+//! Writing to the terminal without panicking. `println!` and `eprintln!` panic when the stream
+//! cannot be written: `meshpatch info mesh.off | head -1` closes the pipe early, `2>/dev/full`
+//! fills the disk. Standard output is written with [`print_out`], which returns the failure
+//! as an error; a closed pipe is then a quiet, successful exit ([`exit_code`]), as in ripgrep.
+//! Messages on standard error go through [`note!`], which drops what cannot be written, since
+//! there is nowhere left to report it.
+
+use std::fmt;
+use std::io::{self, Write};
+use std::process::ExitCode;
+
+/// Writes a line on standard error; a failure to write is ignored. Used by [`note!`].
+pub fn to_stderr(args: fmt::Arguments) {
+    let mut err = io::stderr().lock();
+    let _ = err.write_fmt(args);
+    let _ = err.write_all(b"\n");
+}
+
+/// Prints a line on standard error like `eprintln!`, but never panics.
+macro_rules! note {
+    ($($arg:tt)*) => {
+        $crate::common::console::to_stderr(format_args!($($arg)*))
+    };
+}
+pub(crate) use note;
+
+/// Writes `text` on standard output and flushes it. A failure (a closed pipe, a full disk) is
+/// an error saying so; [`exit_code`] makes a closed pipe a quiet success.
+pub fn print_out(text: &str) -> anyhow::Result<()> {
+    let mut out = io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(|e| StdoutError(e).into())
+}
+
+/// A failure to write standard output.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write to standard output: {0}")]
+pub struct StdoutError(io::Error);
+
+/// The exit status of a command's `result`, printing its error on standard error as
+/// "`tool`: error: …". An error that is a closed standard output pipe (the reader, such as
+/// `head`, has what it wanted) exits quietly with success.
+pub fn exit_code(tool: &str, result: anyhow::Result<()>) -> ExitCode {
+    let Err(e) = result else {
+        return ExitCode::SUCCESS;
+    };
+    let broken_pipe = e
+        .downcast_ref::<StdoutError>()
+        .is_some_and(|s| s.0.kind() == io::ErrorKind::BrokenPipe);
+    if broken_pipe {
+        return ExitCode::SUCCESS;
+    }
+    note!("{tool}: error: {}", super::error_message(&e));
+    ExitCode::FAILURE
+}
