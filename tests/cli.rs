@@ -1067,17 +1067,18 @@ fn segment_warns_about_components_too_small_for_a_patch() {
     );
 }
 
-/// `meshpatch args` with standard output a pipe whose reader has already gone (as when
-/// `| head -1` has what it wanted).
+/// `meshpatch args` with standard output a pipe whose reader goes away at once (as when
+/// `| head -1` has what it wanted). The reader is closed before the binary has built its
+/// mesh, so its first write meets the closed pipe.
 fn meshpatch_into_closed_pipe(args: &[&str]) -> Output {
-    let (reader, writer) = std::io::pipe().expect("a pipe");
-    drop(reader);
-    Command::new(env!("CARGO_BIN_EXE_meshpatch"))
+    let mut child = Command::new(env!("CARGO_BIN_EXE_meshpatch"))
         .args(args)
-        .stdout(writer)
+        .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
-        .output()
-        .expect("the binary runs")
+        .spawn()
+        .expect("the binary runs");
+    drop(child.stdout.take());
+    child.wait_with_output().expect("the binary ends")
 }
 
 #[test]
