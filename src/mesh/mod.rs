@@ -5,6 +5,7 @@
 pub mod io;
 pub mod summary;
 pub mod trimesh;
+pub mod udim;
 pub mod validate;
 
 pub use summary::{summarize, MeshSummary};

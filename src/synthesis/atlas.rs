@@ -11,14 +11,14 @@
 //! mean, so that bilinear and mip-mapped lookups near chart borders do not blend in the
 //! background.
 //!
-//! UVs outside [0, 1]² follow the UDIM convention (ICT-FaceKit's face and head use u up to 7):
-//! tile (i, j) holds u ∈ [i, i + 1), v ∈ [j, j + 1) and is numbered 1001 + i + 10 j; a face
-//! belongs to the tile of its UV centroid (faces whose corners span several tiles are left
-//! out), and [`atlas_tiles`] gives one image per tile used. Components whose charts overlap in
-//! one tile (ICT's eyeballs and eye occlusions reuse tile 1001 of the face) are drawn under the
-//! tile's largest component, so they only show through its holes.
+//! UVs outside [0, 1]² follow the UDIM convention of [`crate::mesh::udim`]: [`atlas_tiles`]
+//! gives one image per tile used, faces whose corners span several tiles are left out, and
+//! components whose charts overlap in one tile (ICT's eyeballs and eye occlusions reuse tile
+//! 1001 of the face) are drawn under the tile's largest component, so they only show through
+//! its holes.
 
 use super::texture::Texture;
+use crate::mesh::udim::{tile_faces, tile_origin};
 use crate::TriMesh;
 use rayon::prelude::*;
 
@@ -30,13 +30,9 @@ fn to_pixel(uv: [f64; 2], width: u32, height: u32) -> [f64; 2] {
     ]
 }
 
-/// How far (in UV units) a face's corners may leave its tile; faces reaching further span
-/// tiles, have no image of their own and are left out.
-const TILE_MARGIN: f64 = 1e-3;
-
 /// One atlas image per UDIM tile used by `corner_uvs` (see the module doc), as (tile number,
 /// image) in increasing tile order, each `size` × `size` pixels with `gutter` dilation passes
-/// and `background` elsewhere. Tiles with u or v tile index outside 0..10 are skipped.
+/// and `background` elsewhere. Faces of no tile ([`crate::mesh::udim::face_tile`]) are skipped.
 /// Returns `None` when `corner_uvs` does not have 3 · #F entries or `tex` has not #V.
 /// Cost: [`atlas_image`] per tile, tiles in parallel.
 pub fn atlas_tiles(
@@ -50,59 +46,21 @@ pub fn atlas_tiles(
     if corner_uvs.len() != 3 * mesh.n_faces() || tex.len() != mesh.n_vertices() {
         return None;
     }
-    let tile_of = |t: usize| -> Option<u32> {
-        let c = corner_uvs[3 * t..3 * t + 3]
-            .iter()
-            .fold([0.0; 2], |a, uv| [a[0] + uv[0] / 3.0, a[1] + uv[1] / 3.0]);
-        let (i, j) = (c[0].floor(), c[1].floor());
-        let inside = corner_uvs[3 * t..3 * t + 3].iter().all(|uv| {
-            (i - TILE_MARGIN..=i + 1.0 + TILE_MARGIN).contains(&uv[0])
-                && (j - TILE_MARGIN..=j + 1.0 + TILE_MARGIN).contains(&uv[1])
-        });
-        (inside && (0.0..10.0).contains(&i) && (0.0..10.0).contains(&j))
-            .then(|| 1001 + i as u32 + 10 * j as u32)
-    };
-    // Faces by tile, then, within a tile, the tile's largest component (by 3D area) last.
-    let comp = mesh.components();
-    let areas = mesh.face_areas();
-    let mut keyed: Vec<(u32, u32, usize)> = (0..mesh.n_faces())
-        .filter_map(|t| tile_of(t).map(|tile| (tile, comp[mesh.triangles()[t][0] as usize], t)))
-        .collect();
-    keyed.sort_unstable();
-    let groups: Vec<&[(u32, u32, usize)]> = keyed.chunk_by(|a, b| a.0 == b.0).collect();
-    let out = groups
+    let tiles = tile_faces(mesh, corner_uvs);
+    let out = tiles
         .par_iter()
-        .map(|&group| {
-            let tile = group[0].0;
-            let mut by_comp: Vec<(u32, f64)> = Vec::new();
-            for &(_, c, t) in group {
-                match by_comp.last_mut() {
-                    Some((last, a)) if *last == c => *a += areas[t],
-                    _ => by_comp.push((c, areas[t])),
-                }
-            }
-            let main = by_comp
-                .iter()
-                .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
-                .map_or(0, |m| m.0);
-            let faces: Vec<usize> = group
-                .iter()
-                .filter(|k| k.1 != main)
-                .chain(group.iter().filter(|k| k.1 == main))
-                .map(|k| k.2)
-                .collect();
-            let (i, j) = (((tile - 1001) % 10) as f64, ((tile - 1001) / 10) as f64);
+        .map(|t| {
             let img = rasterize(
                 mesh,
                 corner_uvs,
                 tex,
-                &faces,
-                [i, j],
+                &t.faces,
+                tile_origin(t.tile),
                 [size, size],
                 gutter,
                 background,
             );
-            (tile, img)
+            (t.tile, img)
         })
         .collect();
     Some(out)
