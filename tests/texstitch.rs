@@ -689,23 +689,50 @@ fn non_finite_exr_pixels_are_ignored_with_a_warning() {
     }
 }
 
-/// UVs in UDIM tile 1002 (u in [1, 2)) left the atlas black without a word: the run warns
-/// how many corners lie outside [0, 1]² and that their faces are missing from the atlas.
+/// UVs in UDIM tile 1002 (u in [1, 2)) left the atlas black without a word: they now get
+/// their own atlas, `texture_atlas.1002.png`, named by the MTL, and no warning.
 #[test]
-fn uvs_outside_the_unit_square_give_a_warning() {
+fn uvs_in_another_udim_tile_get_their_own_atlas() {
     let dir = tempfile::tempdir().expect("temp dir");
     let d = dir.path();
     fixture(d);
     planar_uv_sphere(d, 1.5);
     let (code, e) = texstitch_in(d, &["mesh.obj", "c.json", "-o", "out", "-M", "10"]);
     assert_eq!(code, Some(0), "{e}");
+    assert!(!e.contains("warning"), "{e}");
+    let out = d.join("out");
+    assert!(!out.join("texture_atlas.png").exists());
+    let mtl = std::fs::read_to_string(out.join("texture.mtl")).expect("MTL");
+    assert!(mtl.contains("map_Kd texture_atlas.1002.png"), "{mtl}");
+    let atlas = image::open(out.join("texture_atlas.1002.png"))
+        .expect("tile 1002 decodes")
+        .to_rgb8();
+    let lit = atlas.pixels().filter(|p| p.0 != [0, 0, 0]).count();
+    // The sphere's disc of radius 0.45 covers about π · 0.45² ≈ 64% of the tile.
+    let share = lit as f64 / (atlas.width() * atlas.height()) as f64;
+    assert!((0.55..0.75).contains(&share), "{share}");
+}
+
+/// Faces whose UVs straddle two tiles are in no atlas: the run says how many.
+#[test]
+fn faces_across_udim_tiles_give_a_warning() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    fixture(d);
+    planar_uv_sphere(d, 1.0);
+    let (code, e) = texstitch_in(d, &["mesh.obj", "c.json", "-o", "out", "-M", "10"]);
+    assert_eq!(code, Some(0), "{e}");
+    let warning = e
+        .lines()
+        .find(|l| l.contains("UDIM"))
+        .unwrap_or_else(|| panic!("no UDIM warning: {e}"));
     assert!(
-        e.contains(
-            "texstitch: warning: 960 of 960 UV corners lie outside [0, 1]² (on 320 of 320 \
-             faces): those faces are missing from texture_atlas.png"
-        ),
-        "{e}"
+        warning.starts_with("texstitch: warning: ")
+            && warning.contains(" of 320 faces have UV corners in more than one UDIM tile"),
+        "{warning}"
     );
+    assert!(d.join("out/texture_atlas.1001.png").is_file());
+    assert!(d.join("out/texture_atlas.1002.png").is_file());
 }
 
 /// A JSON `t` with 4 numbers said "trailing characters at line 45 column 4": the message now

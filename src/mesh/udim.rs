@@ -67,7 +67,7 @@ pub fn tile_faces(mesh: &TriMesh, corner_uvs: &[[f64; 2]]) -> Vec<TileFaces> {
         .chunk_by(|a, b| a.0 == b.0)
         .map(|group| TileFaces {
             tile: group[0].0,
-            faces: largest_component_last(group, &areas),
+            faces: largest_component_last(group, areas),
         })
         .collect()
 }

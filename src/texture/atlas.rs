@@ -1,11 +1,15 @@
 //! Baking per-vertex colours into a texture atlas (output of paper §6.1's stitching when the
 //! mesh has UVs): every face's UV triangle is filled with the barycentric interpolation of its
 //! vertex colours, then a gutter of a few pixels is grown around the charts (dilation) so that
-//! bilinear filtering and mipmapping do not pull in the background at chart borders.
+//! bilinear filtering and mipmapping do not pull in the background at chart borders. UVs that
+//! spread over several unit squares get one image per UDIM tile ([`bake_atlas_tiles`],
+//! [`crate::mesh::udim`]).
 
 use super::views::ViewImage;
 use crate::error::MeshError;
+use crate::mesh::udim::{tile_faces, tile_origin};
 use crate::TriMesh;
+use rayon::prelude::*;
 
 /// Bakes `colors` (#V, RGB 0..=1) of `mesh` into a `size` × `size` image through `corner_uvs`
 /// (3·#F, OBJ convention: v up, image row 0 at v = 1), then dilates the charts by `gutter`
@@ -19,6 +23,53 @@ pub fn bake_atlas(
     size: u32,
     gutter: u32,
 ) -> Result<(ViewImage, usize), MeshError> {
+    check_inputs(mesh, corner_uvs, colors, size)?;
+    let faces: Vec<usize> = (0..mesh.n_faces()).collect();
+    let bake = Bake {
+        mesh,
+        corner_uvs,
+        colors,
+        size,
+        gutter,
+    };
+    Ok(bake.faces(&faces, [0.0, 0.0]))
+}
+
+/// One atlas per UDIM tile the faces of `mesh` use ([`crate::mesh::udim::tile_faces`]), as
+/// (tile number, image, covered pixels) in increasing tile order, each baked as by
+/// [`bake_atlas`] with UVs relative to the tile's corner; faces of no tile are left out, and
+/// a tile's largest component is drawn last. Errors: as [`bake_atlas`]. Cost: that of
+/// [`bake_atlas`] per tile, tiles in parallel.
+pub fn bake_atlas_tiles(
+    mesh: &TriMesh,
+    corner_uvs: &[[f64; 2]],
+    colors: &[[f32; 3]],
+    size: u32,
+    gutter: u32,
+) -> Result<Vec<(u32, ViewImage, usize)>, MeshError> {
+    check_inputs(mesh, corner_uvs, colors, size)?;
+    let bake = Bake {
+        mesh,
+        corner_uvs,
+        colors,
+        size,
+        gutter,
+    };
+    Ok(tile_faces(mesh, corner_uvs)
+        .par_iter()
+        .map(|t| {
+            let (img, covered) = bake.faces(&t.faces, tile_origin(t.tile));
+            (t.tile, img, covered)
+        })
+        .collect())
+}
+
+fn check_inputs(
+    mesh: &TriMesh,
+    corner_uvs: &[[f64; 2]],
+    colors: &[[f32; 3]],
+    size: u32,
+) -> Result<(), MeshError> {
     if corner_uvs.len() != 3 * mesh.n_faces() || colors.len() != mesh.n_vertices() || size == 0 {
         return Err(MeshError::Invalid(format!(
             "atlas needs 3·#F = {} UVs, #V = {} colours and a positive size; got {}, {}, {size}",
@@ -28,30 +79,47 @@ pub fn bake_atlas(
             colors.len()
         )));
     }
-    let s = size as usize;
-    let mut pixels = vec![[0.0f32; 3]; s * s];
-    let mut filled = vec![false; s * s];
-    for (f, t) in mesh.triangles().iter().enumerate() {
-        let p = [0, 1, 2].map(|k| {
-            let uv = corner_uvs[3 * f + k];
-            [uv[0] * s as f64 - 0.5, (1.0 - uv[1]) * s as f64 - 0.5]
-        });
-        let c = t.map(|v| colors[v as usize]);
-        fill_triangle(&p, &c, s, &mut pixels, &mut filled);
-    }
-    let covered = filled.iter().filter(|&&x| x).count();
-    for _ in 0..gutter {
-        dilate(s, &mut pixels, &mut filled);
-    }
-    Ok((
-        ViewImage {
-            width: size,
-            height: size,
+    Ok(())
+}
+
+/// What an atlas is baked from (lengths checked).
+struct Bake<'a> {
+    mesh: &'a TriMesh,
+    corner_uvs: &'a [[f64; 2]],
+    colors: &'a [[f32; 3]],
+    size: u32,
+    gutter: u32,
+}
+
+impl Bake<'_> {
+    /// Bakes `faces` in order (later ones on top) with UVs relative to `origin`; returns the
+    /// image and the pixels the faces cover.
+    fn faces(&self, faces: &[usize], origin: [f64; 2]) -> (ViewImage, usize) {
+        let s = self.size as usize;
+        let mut pixels = vec![[0.0f32; 3]; s * s];
+        let mut filled = vec![false; s * s];
+        for &f in faces {
+            let t = self.mesh.triangles()[f];
+            let p = [0, 1, 2].map(|k| {
+                let uv = self.corner_uvs[3 * f + k];
+                let (u, v) = (uv[0] - origin[0], uv[1] - origin[1]);
+                [u * s as f64 - 0.5, (1.0 - v) * s as f64 - 0.5]
+            });
+            let c = t.map(|v| self.colors[v as usize]);
+            fill_triangle(&p, &c, s, &mut pixels, &mut filled);
+        }
+        let covered = filled.iter().filter(|&&x| x).count();
+        for _ in 0..self.gutter {
+            dilate(s, &mut pixels, &mut filled);
+        }
+        let image = ViewImage {
+            width: self.size,
+            height: self.size,
             pixels,
             valid: None,
-        },
-        covered,
-    ))
+        };
+        (image, covered)
+    }
 }
 
 /// Fills the pixel centres inside triangle `p` (pixel coordinates) with the interpolation of
@@ -150,5 +218,32 @@ mod tests {
         let (grown, _) = bake_atlas(&mesh, &uvs, &colors, 8, 2).expect("valid input");
         assert!((grown.pixels[7 * 8 + 5][1] - 0.4).abs() < 1e-6);
         assert_eq!(grown.pixels[0], [0.0; 3]);
+    }
+
+    #[test]
+    fn each_udim_tile_gets_its_own_image() {
+        // The triangle of the test above, once in tile 1001 and once shifted to tile 1012
+        // (u + 1, v + 1), plus a face across two tiles that no image shows.
+        let mesh = TriMesh::new(
+            vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]],
+            vec![[0, 1, 2], [1, 3, 2], [0, 1, 3]],
+        )
+        .expect("valid mesh");
+        let uvs = [
+            [[0.0, 0.0], [0.5, 0.0], [0.0, 0.5]],
+            [[1.0, 1.0], [1.5, 1.0], [1.0, 1.5]],
+            [[0.8, 0.2], [1.2, 0.2], [1.0, 0.4]],
+        ]
+        .concat();
+        let colors = [[0.2, 0.4, 0.6]; 4];
+        let tiles = bake_atlas_tiles(&mesh, &uvs, &colors, 8, 0).expect("valid input");
+        let numbers: Vec<u32> = tiles.iter().map(|t| t.0).collect();
+        assert_eq!(numbers, [1001, 1012]);
+        let (single, _) = bake_atlas(&mesh, &uvs[..3].repeat(3), &colors, 8, 0).expect("valid");
+        for (_, img, covered) in &tiles {
+            assert_eq!(*covered, 10);
+            assert_eq!(img.pixels, single.pixels);
+        }
+        assert!(bake_atlas_tiles(&mesh, &uvs[..6], &colors, 8, 0).is_err());
     }
 }

@@ -28,7 +28,7 @@ pub(crate) use text::show;
 pub mod weld;
 
 pub use atomic::{write_atomic, StagedFiles};
-pub use obj::{encode_obj, parse_obj, write_obj};
+pub use obj::{encode_obj, encode_obj_with_materials, parse_obj, write_obj, ObjMaterials};
 pub use off::{encode_off, parse_off, write_off};
 pub use ply::parse_ply;
 pub use ply_write::{encode_ply, write_ply};

@@ -420,9 +420,68 @@ impl<'p> ObjReader<'p> {
 /// Errors: [`MeshError::Invalid`] when an attribute has the wrong length.
 /// Cost: O(#V + #F) time and output size.
 pub fn encode_obj(mesh: &TriMesh, attrs: &Attributes) -> Result<String, MeshError> {
+    encode(mesh, attrs, None)
+}
+
+/// Materials of an OBJ file ([`encode_obj_with_materials`]).
+#[derive(Debug, Clone, Copy)]
+pub struct ObjMaterials<'a> {
+    /// The material library file the OBJ names (`mtllib`), e.g. `texture.mtl`.
+    pub library: &'a str,
+    /// Material names, as defined in the library.
+    pub names: &'a [String],
+    /// The material of each face (#F indices into `names`).
+    pub of_face: &'a [u32],
+}
+
+/// [`encode_obj`] with materials: an `mtllib` line, and a `usemtl` line before each run of
+/// faces with the same material (faces stay in mesh order).
+///
+/// Errors: as [`encode_obj`], and [`MeshError::Invalid`] when `of_face` does not have #F
+/// entries or names a material out of range, or a name is empty or holds white space.
+/// Cost: O(#V + #F).
+pub fn encode_obj_with_materials(
+    mesh: &TriMesh,
+    attrs: &Attributes,
+    materials: ObjMaterials,
+) -> Result<String, MeshError> {
+    let m = &materials;
+    if m.of_face.len() != mesh.n_faces() {
+        return Err(MeshError::Invalid(format!(
+            "{} face materials for {} faces",
+            m.of_face.len(),
+            mesh.n_faces()
+        )));
+    }
+    if let Some(f) = m.of_face.iter().position(|&k| k as usize >= m.names.len()) {
+        return Err(MeshError::Invalid(format!(
+            "face {f} has material {} of {}",
+            m.of_face[f],
+            m.names.len()
+        )));
+    }
+    let bad_name = |n: &str| n.is_empty() || n.chars().any(char::is_whitespace);
+    let names = m.names.iter().map(String::as_str);
+    if let Some(n) = names.chain([m.library]).find(|n| bad_name(n)) {
+        return Err(MeshError::Invalid(format!(
+            "material or library name '{}' is empty or holds white space",
+            show(n.as_bytes())
+        )));
+    }
+    encode(mesh, attrs, Some(materials))
+}
+
+fn encode(
+    mesh: &TriMesh,
+    attrs: &Attributes,
+    materials: Option<ObjMaterials>,
+) -> Result<String, MeshError> {
     attrs.check(mesh.n_vertices(), mesh.n_faces())?;
     let mut out = String::with_capacity(40 * mesh.n_vertices() + 30 * mesh.n_faces());
     out.push_str("# written by meshpatch\n");
+    if let Some(m) = &materials {
+        let _ = writeln!(out, "mtllib {}", m.library);
+    }
     for (i, p) in mesh.positions().iter().enumerate() {
         // Writing to a String cannot fail.
         let _ = write!(out, "v {} {} {}", p[0], p[1], p[2]);
@@ -432,7 +491,15 @@ pub fn encode_obj(mesh: &TriMesh, attrs: &Attributes) -> Result<String, MeshErro
         out.push('\n');
     }
     let corner_tex = write_texcoords(&mut out, mesh, attrs);
+    let mut current = None;
     for (f, t) in mesh.triangles().iter().enumerate() {
+        if let Some(m) = &materials {
+            let k = m.of_face[f];
+            if current != Some(k) {
+                let _ = writeln!(out, "usemtl {}", m.names[k as usize]);
+                current = Some(k);
+            }
+        }
         out.push('f');
         for k in 0..3 {
             let _ = match &corner_tex {
@@ -484,6 +551,47 @@ mod tests {
 
     fn parse(s: &str) -> Result<LoadedMesh, MeshError> {
         parse_obj(s.as_bytes(), Path::new("t.obj"))
+    }
+
+    #[test]
+    fn materials_switch_on_each_run_of_faces_and_are_checked() {
+        let quad = parse("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n").expect("valid");
+        let mesh = &quad.mesh;
+        let names = ["a".to_string(), "b".to_string()];
+        let with = |of_face: &[u32], names: &[String], library: &str| {
+            let materials = ObjMaterials {
+                library,
+                names,
+                of_face,
+            };
+            encode_obj_with_materials(mesh, &Attributes::default(), materials)
+        };
+        let obj = with(&[1, 0], &names, "m.mtl").expect("encodes");
+        let statements: Vec<&str> = obj.lines().filter(|l| !l.starts_with('v')).collect();
+        assert_eq!(
+            statements,
+            [
+                "# written by meshpatch",
+                "mtllib m.mtl",
+                "usemtl b",
+                "f 1 2 3",
+                "usemtl a",
+                "f 1 3 4"
+            ]
+        );
+        assert_eq!(
+            with(&[0, 0], &names, "m.mtl")
+                .expect("encodes")
+                .matches("usemtl")
+                .count(),
+            1
+        );
+        let err = |r: Result<String, MeshError>| r.expect_err("refused").to_string();
+        assert!(err(with(&[0], &names, "m.mtl")).contains("1 face materials for 2 faces"));
+        assert!(err(with(&[0, 2], &names, "m.mtl")).contains("face 1 has material 2 of 2"));
+        let spaced = ["a b".to_string()];
+        assert!(err(with(&[0, 0], &spaced, "m.mtl")).contains("'a b' is empty or holds"));
+        assert!(err(with(&[0, 0], &names, "")).contains("'' is empty or holds white space"));
     }
 
     #[test]
