@@ -29,8 +29,14 @@ fn assert_refused(args: &[&str], code: i32, expected: &str, outputs: &[&Path]) -
     err
 }
 
+/// A fresh, empty folder for one test. The name holds this process's id, so a folder of that
+/// name left by an earlier run whose process had the same id (ids are reused) is stale and
+/// is removed first: tests that check that nothing was written must not see its files.
 fn temp_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("meshpatch-cli-{name}-{}", std::process::id()));
+    if dir.exists() {
+        std::fs::remove_dir_all(&dir).expect("stale temp dir removed");
+    }
     std::fs::create_dir_all(&dir).expect("temp dir");
     dir
 }
