@@ -262,6 +262,7 @@ fn small_mesh() -> (TriMesh, Attributes) {
             [0.5, 0.25],
         ]),
         corner_uvs: None,
+        face_materials: None,
         scalars: vec![
             (
                 "geodesic".to_string(),

@@ -713,6 +713,74 @@ fn uvs_in_another_udim_tile_get_their_own_atlas() {
     assert!((0.55..0.75).contains(&share), "{share}");
 }
 
+/// Texture pages: an OBJ whose faces use two materials, each page in the unit square (as
+/// photogrammetry tools write them), used to get one atlas with both pages drawn over each
+/// other. Each material now gets its own atlas, named by the MTL under the input's names.
+#[test]
+fn each_texture_page_gets_its_own_atlas() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    fixture(d);
+    let mesh = meshpatch::shapes::icosphere(2, 1.0);
+    let uv = |v: u32| {
+        let p = mesh.positions()[v as usize];
+        [0.5 + 0.45 * p[0], 0.5 + 0.45 * p[1]]
+    };
+    let corner_uvs: Vec<[f64; 2]> = mesh.triangles().iter().flatten().map(|&v| uv(v)).collect();
+    // Faces with the centroid at z > 0 (towards the camera) on page "front".
+    let of_face: Vec<u32> = mesh
+        .triangles()
+        .iter()
+        .map(|t| {
+            u32::from(
+                t.iter()
+                    .map(|&v| mesh.positions()[v as usize][2])
+                    .sum::<f64>()
+                    > 0.0,
+            )
+        })
+        .collect();
+    let names = ["back".to_string(), "front".to_string()];
+    let attrs = Attributes {
+        corner_uvs: Some(corner_uvs),
+        ..Attributes::default()
+    };
+    let materials = meshpatch::mesh::io::ObjMaterials {
+        library: "in.mtl",
+        names: &names,
+        of_face: &of_face,
+    };
+    let obj =
+        meshpatch::mesh::io::encode_obj_with_materials(&mesh, &attrs, materials).expect("encodes");
+    std::fs::write(d.join("mesh.obj"), obj).expect("writes");
+    std::fs::write(d.join("c.json"), json_camera("a.png", 64, ID, "[0, 0, 4]")).expect("writes");
+    let (code, e) = texstitch_in(d, &["mesh.obj", "c.json", "-o", "out", "-M", "10"]);
+    assert_eq!(code, Some(0), "{e}");
+    assert!(!e.contains("warning"), "{e}");
+    let out = d.join("out");
+    assert!(!out.join("texture_atlas.png").exists());
+    let mtl = std::fs::read_to_string(out.join("texture.mtl")).expect("MTL");
+    assert!(mtl.contains("newmtl back\n"), "{mtl}");
+    assert!(mtl.contains("map_Kd texture_atlas.m0.png"), "{mtl}");
+    assert!(mtl.contains("newmtl front\n"), "{mtl}");
+    assert!(mtl.contains("map_Kd texture_atlas.m1.png"), "{mtl}");
+    // Both pages cover the disc (the front and back halves project onto the same UVs).
+    for page in ["m0", "m1"] {
+        let atlas = image::open(out.join(format!("texture_atlas.{page}.png")))
+            .expect("page decodes")
+            .to_rgb8();
+        let lit = atlas.pixels().filter(|p| p.0 != [0, 0, 0]).count();
+        let share = lit as f64 / (atlas.width() * atlas.height()) as f64;
+        assert!((0.55..0.75).contains(&share), "{page}: {share}");
+    }
+    let back = read_mesh(&out.join("texture.obj")).expect("reads back");
+    let fm = back.attributes.face_materials.expect("materials kept");
+    let named = |names: &[String], of_face: &[u32]| -> Vec<String> {
+        of_face.iter().map(|&k| names[k as usize].clone()).collect()
+    };
+    assert_eq!(named(&fm.names, &fm.of_face), named(&names, &of_face));
+}
+
 /// Faces whose UVs straddle two tiles are in no atlas: the run says how many.
 #[test]
 fn faces_across_udim_tiles_give_a_warning() {

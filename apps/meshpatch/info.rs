@@ -35,6 +35,8 @@ pub fn run(args: Args) -> Result<()> {
         let mut v = serde_json::to_value(&s)?;
         v["mesh"] = name.clone().into();
         v["warnings"] = warnings.clone().into();
+        let materials = loaded.attributes.face_materials.as_ref();
+        v["materials"] = materials.map_or(serde_json::Value::Null, |m| m.names.clone().into());
         writeln!(text, "{v}")?;
     } else {
         let genus = s
@@ -71,6 +73,10 @@ pub fn run(args: Args) -> Result<()> {
             yes(a.vertex_uvs.is_some()),
             yes(a.corner_uvs.is_some())
         )?;
+        if let Some(m) = &a.face_materials {
+            let names = m.names.join(", ");
+            writeln!(text, "materials: {} ({names})", m.names.len())?;
+        }
         writeln!(text, "warnings: {}", warnings.len())?;
         for w in &warnings {
             writeln!(text, "  warning: {w}")?;

@@ -119,6 +119,7 @@ pub(crate) fn stitch_files(args: StitchArgs) -> Result<()> {
         output_files(&OutputInputs {
             mesh,
             corner_uvs: uvs.as_deref(),
+            face_materials: loaded.attributes.face_materials.as_ref(),
             views: &views,
             images: &images,
             kept: &kept,

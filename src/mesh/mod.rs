@@ -27,6 +27,20 @@ pub struct Attributes {
     /// Named per-vertex scalar fields, each #V (e.g. a geodesic distance), written to PLY as
     /// extra vertex properties.
     pub scalars: Vec<(String, Vec<f64>)>,
+    /// The material of each face, when an OBJ file's faces use more than one (`usemtl`):
+    /// photogrammetry and texturing tools write one texture page per material, each with UVs
+    /// in the unit square.
+    pub face_materials: Option<FaceMaterials>,
+}
+
+/// Per-face materials ([`Attributes::face_materials`]).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct FaceMaterials {
+    /// Material names in order of first use by a face (`default` for faces before any
+    /// `usemtl`).
+    pub names: Vec<String>,
+    /// The material of each face: #F indices into `names`.
+    pub of_face: Vec<u32>,
 }
 
 impl Attributes {
@@ -63,6 +77,18 @@ impl Attributes {
         for (name, s) in &self.scalars {
             if s.len() != n_vertices {
                 return bad(&format!("scalar field '{name}'"), s.len(), n_vertices);
+            }
+        }
+        if let Some(m) = &self.face_materials {
+            if m.of_face.len() != n_faces {
+                return bad("face materials", m.of_face.len(), n_faces);
+            }
+            if let Some(f) = m.of_face.iter().position(|&k| k as usize >= m.names.len()) {
+                return Err(crate::MeshError::Invalid(format!(
+                    "face {f} has material {} of {}",
+                    m.of_face[f],
+                    m.names.len()
+                )));
             }
         }
         Ok(())

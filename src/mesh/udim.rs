@@ -51,13 +51,26 @@ pub struct TileFaces {
 /// no tile ([`face_tile`]) are left out. Returns an empty list when `corner_uvs` does not
 /// have 3 · #F entries. Cost: O(#V + #F log #F).
 pub fn tile_faces(mesh: &TriMesh, corner_uvs: &[[f64; 2]]) -> Vec<TileFaces> {
+    let all: Vec<usize> = (0..mesh.n_faces()).collect();
+    tile_faces_among(mesh, corner_uvs, &all)
+}
+
+/// [`tile_faces`] restricted to `faces` (indices below #F; e.g. the faces of one material).
+/// Cost: O(#V + #F + k log k) for k faces.
+pub fn tile_faces_among(
+    mesh: &TriMesh,
+    corner_uvs: &[[f64; 2]],
+    faces: &[usize],
+) -> Vec<TileFaces> {
     if corner_uvs.len() != 3 * mesh.n_faces() {
         return Vec::new();
     }
     let comp = mesh.components();
     let areas = mesh.face_areas();
-    let mut keyed: Vec<(u32, u32, usize)> = (0..mesh.n_faces())
-        .filter_map(|t| {
+    let mut keyed: Vec<(u32, u32, usize)> = faces
+        .iter()
+        .filter(|&&t| t < mesh.n_faces())
+        .filter_map(|&t| {
             let tile = face_tile(corner_uvs, t)?;
             Some((tile, comp[mesh.triangles()[t][0] as usize], t))
         })
@@ -166,5 +179,9 @@ mod tests {
             ]
         );
         assert!(tile_faces(&mesh, &uvs[..3]).is_empty());
+        let some = tile_faces_among(&mesh, &uvs, &[2, 1, 7]);
+        assert_eq!(some.len(), 2);
+        assert_eq!((some[0].tile, &some[0].faces[..]), (1001, &[1][..]));
+        assert_eq!((some[1].tile, &some[1].faces[..]), (1002, &[2][..]));
     }
 }

@@ -47,7 +47,49 @@ pub fn bake_atlas_tiles(
     size: u32,
     gutter: u32,
 ) -> Result<Vec<(u32, ViewImage, usize)>, MeshError> {
+    let tiles = tile_faces(mesh, corner_uvs);
+    let pages: Vec<AtlasPage> = tiles
+        .iter()
+        .map(|t| AtlasPage {
+            faces: &t.faces,
+            origin: tile_origin(t.tile),
+        })
+        .collect();
+    let baked = bake_atlas_pages(mesh, corner_uvs, colors, size, gutter, &pages)?;
+    Ok(tiles
+        .iter()
+        .zip(baked)
+        .map(|(t, (img, covered))| (t.tile, img, covered))
+        .collect())
+}
+
+/// The faces of one atlas image and where its unit square lies in UV space.
+#[derive(Debug, Clone, Copy)]
+pub struct AtlasPage<'a> {
+    /// Faces drawn, in order (later ones on top).
+    pub faces: &'a [usize],
+    /// UV of the image's lower-left corner (a UDIM tile's, [`tile_origin`]).
+    pub origin: [f64; 2],
+}
+
+/// One atlas image per page, as (image, covered pixels), each baked as by [`bake_atlas`]
+/// from the page's faces with UVs relative to its origin. Errors: as [`bake_atlas`], and a
+/// face index out of range. Cost: that of [`bake_atlas`] per page, pages in parallel.
+pub fn bake_atlas_pages(
+    mesh: &TriMesh,
+    corner_uvs: &[[f64; 2]],
+    colors: &[[f32; 3]],
+    size: u32,
+    gutter: u32,
+    pages: &[AtlasPage],
+) -> Result<Vec<(ViewImage, usize)>, MeshError> {
     check_inputs(mesh, corner_uvs, colors, size)?;
+    let n_faces = mesh.n_faces();
+    if let Some(f) = pages.iter().flat_map(|p| p.faces).find(|&&f| f >= n_faces) {
+        return Err(MeshError::Invalid(format!(
+            "atlas page face {f} out of range ({n_faces} faces)"
+        )));
+    }
     let bake = Bake {
         mesh,
         corner_uvs,
@@ -55,12 +97,9 @@ pub fn bake_atlas_tiles(
         size,
         gutter,
     };
-    Ok(tile_faces(mesh, corner_uvs)
+    Ok(pages
         .par_iter()
-        .map(|t| {
-            let (img, covered) = bake.faces(&t.faces, tile_origin(t.tile));
-            (t.tile, img, covered)
-        })
+        .map(|p| bake.faces(p.faces, p.origin))
         .collect())
 }
 

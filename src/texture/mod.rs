@@ -10,7 +10,8 @@
 //! mean, scaled by their agreement ([`stitch()`]). [`pipeline`] chains the
 //! stages, after per-view exposure compensation ([`exposure`]); [`cameras`] reads calibrations, [`synthetic`] makes views with a known texture,
 //! [`metrics`] scores results and [`atlas`] bakes per-vertex colours into a UV texture image;
-//! [`outputs`] and [`report`] assemble the output files and tables in memory.
+//! [`outputs`], [`textured`] (atlases, OBJ and MTL) and [`report`] assemble the output files
+//! and tables in memory.
 
 pub mod atlas;
 pub mod cameras;
@@ -25,6 +26,7 @@ pub mod report;
 pub mod selection;
 pub mod stitch;
 pub mod synthetic;
+pub mod textured;
 pub mod views;
 
 pub use cameras::{read_views, ViewSpec};

@@ -5,17 +5,16 @@
 //! their `cameras.json`. No file I/O, no printing: names and bytes go back to the caller.
 //! `report.json` is [`super::report`].
 
-use super::atlas::{bake_atlas, bake_atlas_tiles};
 use super::cameras::{encode_json, ViewSpec};
 use super::error::TextureError;
 use super::metrics::{psnr, render_colors};
 use super::pipeline::Prepared;
 use super::stitch::Stitched;
 use super::synthetic::SyntheticScene;
+use super::textured::textured_files;
 use super::views::ViewImage;
-use crate::mesh::io::{encode_obj_with_materials, encode_ply, ObjMaterials};
-use crate::mesh::udim::face_tile;
-use crate::mesh::Attributes;
+use crate::mesh::io::encode_ply;
+use crate::mesh::{Attributes, FaceMaterials};
 use crate::render::render_preview;
 use crate::TriMesh;
 use std::path::Path;
@@ -23,48 +22,7 @@ use std::path::Path;
 /// An output file: its name inside the output folder and its content.
 pub type OutputFile = (String, Vec<u8>);
 
-/// Image format of the texture atlas.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum AtlasFormat {
-    /// 8-bit RGB PNG (`texture_atlas.png`).
-    Png,
-    /// 32-bit float RGBA OpenEXR (`texture_atlas.exr`).
-    Exr,
-}
-
-impl AtlasFormat {
-    /// The atlas file name when the UVs use the unit square only.
-    pub fn file_name(self) -> &'static str {
-        match self {
-            AtlasFormat::Png => "texture_atlas.png",
-            AtlasFormat::Exr => "texture_atlas.exr",
-        }
-    }
-
-    /// The file name of UDIM tile `tile`'s atlas, e.g. `texture_atlas.1002.png`.
-    pub fn tile_file_name(self, tile: u32) -> String {
-        let ext = match self {
-            AtlasFormat::Png => "png",
-            AtlasFormat::Exr => "exr",
-        };
-        format!("texture_atlas.{tile}.{ext}")
-    }
-
-    fn encode(self, atlas: &ViewImage) -> Result<Vec<u8>, TextureError> {
-        match self {
-            AtlasFormat::Exr => atlas
-                .encode_exr()
-                .map_err(|e| TextureError::Invalid(format!("cannot encode EXR: {e}"))),
-            AtlasFormat::Png => png_bytes(&atlas.to_rgb8()),
-        }
-    }
-}
-
-/// Side of the texture atlas (of each UDIM tile), in pixels.
-pub const ATLAS_SIZE: u32 = 1024;
-
-/// Dilation passes around the charts of the atlas, in pixels.
-pub const ATLAS_GUTTER: u32 = 8;
+pub use super::textured::{uv_outside_warning, AtlasFormat, ATLAS_GUTTER, ATLAS_SIZE};
 
 /// What the output files of a stitch are made from.
 #[derive(Debug, Clone, Copy)]
@@ -73,6 +31,8 @@ pub struct OutputInputs<'a> {
     pub mesh: &'a TriMesh,
     /// Its per-corner UVs (3·#F) when it has UVs: then the atlas, OBJ and MTL are written.
     pub corner_uvs: Option<&'a [[f64; 2]]>,
+    /// The faces' materials when the input has several (texture pages: one atlas each).
+    pub face_materials: Option<&'a FaceMaterials>,
     /// Every view of the camera file (also those left out).
     pub views: &'a [ViewSpec],
     /// Their images (same order as `views`).
@@ -157,7 +117,13 @@ pub fn stitch_files(o: &OutputInputs) -> Result<StitchFiles, TextureError> {
     }
     let mut warnings = Vec::new();
     if let Some(uvs) = o.corner_uvs {
-        files.extend(textured_files(mesh, uvs, colors, o.atlas)?);
+        files.extend(textured_files(
+            mesh,
+            uvs,
+            o.face_materials,
+            colors,
+            o.atlas,
+        )?);
         warnings.extend(uv_outside_warning(uvs));
     }
     Ok(StitchFiles {
@@ -165,99 +131,6 @@ pub fn stitch_files(o: &OutputInputs) -> Result<StitchFiles, TextureError> {
         render_psnr,
         warnings,
     })
-}
-
-/// The warning when some faces have no UDIM tile ([`face_tile`]: their UV corners lie in more
-/// than one tile, or outside tiles 1001–1100, or are not finite): no atlas image holds them
-/// whole. `None` when every face has a tile. Cost: O(#F).
-pub fn uv_outside_warning(uvs: &[[f64; 2]]) -> Option<String> {
-    let n_faces = uvs.len() / 3;
-    let missing = (0..n_faces)
-        .filter(|&f| face_tile(uvs, f).is_none())
-        .count();
-    (missing > 0).then(|| {
-        format!(
-            "{missing} of {n_faces} faces have UV corners in more than one UDIM tile or outside \
-             tiles 1001-1100: they are missing from the atlas, in part or whole (the vertex \
-             colours in texture.ply are complete)"
-        )
-    })
-}
-
-/// The atlas, `texture.obj` with `uvs` and `texture.mtl` naming the atlas. UVs in the unit
-/// square only (UDIM tile 1001): one atlas, `texture_atlas.png` (or `.exr`), and one material.
-/// UVs in other tiles: one atlas per tile, `texture_atlas.<tile>.png`, and one material per
-/// tile (`tile1002` …, plus `untextured` for faces of no tile); the OBJ keeps the mesh's UVs,
-/// so each tile's image is read with the usual repeat wrap.
-fn textured_files(
-    mesh: &TriMesh,
-    uvs: &[[f64; 2]],
-    colors: &[[f32; 3]],
-    format: AtlasFormat,
-) -> Result<Vec<OutputFile>, TextureError> {
-    let face_tiles: Vec<Option<u32>> = (0..mesh.n_faces()).map(|f| face_tile(uvs, f)).collect();
-    if face_tiles.iter().flatten().all(|&t| t == 1001) {
-        let (atlas, _) = bake_atlas(mesh, uvs, colors, ATLAS_SIZE, ATLAS_GUTTER)?;
-        let name = format.file_name().to_string();
-        let mtl = material("stitched", Some(&name));
-        let obj = encode_obj_with_materials(
-            mesh,
-            &uv_attributes(uvs),
-            ObjMaterials {
-                library: "texture.mtl",
-                names: &["stitched".to_string()],
-                of_face: &vec![0; mesh.n_faces()],
-            },
-        )?;
-        return Ok(obj_files(vec![(name, format.encode(&atlas)?)], obj, mtl));
-    }
-    let tiles = bake_atlas_tiles(mesh, uvs, colors, ATLAS_SIZE, ATLAS_GUTTER)?;
-    let mut names: Vec<String> = tiles.iter().map(|t| format!("tile{}", t.0)).collect();
-    let mut mtl = String::new();
-    let mut atlases = Vec::new();
-    for ((tile, atlas, _), name) in tiles.iter().zip(&names) {
-        let file = format.tile_file_name(*tile);
-        mtl.push_str(&material(name, Some(&file)));
-        atlases.push((file, format.encode(atlas)?));
-    }
-    let untextured = names.len() as u32;
-    if face_tiles.iter().any(Option::is_none) {
-        names.push("untextured".to_string());
-        mtl.push_str(&material("untextured", None));
-    }
-    let of_face: Vec<u32> = face_tiles
-        .iter()
-        .map(|t| t.and_then(|t| tiles.iter().position(|x| x.0 == t)))
-        .map(|k| k.map_or(untextured, |k| k as u32))
-        .collect();
-    let materials = ObjMaterials {
-        library: "texture.mtl",
-        names: &names,
-        of_face: &of_face,
-    };
-    let obj = encode_obj_with_materials(mesh, &uv_attributes(uvs), materials)?;
-    Ok(obj_files(atlases, obj, mtl))
-}
-
-fn uv_attributes(uvs: &[[f64; 2]]) -> Attributes {
-    Attributes {
-        corner_uvs: Some(uvs.to_vec()),
-        ..Attributes::default()
-    }
-}
-
-/// One `newmtl` block of `texture.mtl`: white, unlit, with `map` as its diffuse texture.
-fn material(name: &str, map: Option<&str>) -> String {
-    let map = map.map_or(String::new(), |m| format!("map_Kd {m}\n"));
-    format!("newmtl {name}\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\n{map}")
-}
-
-/// The atlas files, then `texture.obj` and `texture.mtl`.
-fn obj_files(mut atlases: Vec<OutputFile>, obj: String, mtl: String) -> Vec<OutputFile> {
-    atlases.push(("texture.obj".to_string(), obj.into_bytes()));
-    let mtl = format!("# written by texstitch\n{mtl}");
-    atlases.push(("texture.mtl".to_string(), mtl.into_bytes()));
-    atlases
 }
 
 /// The views of a synthetic scene as files for folder `dir`: `viewKK.png` per view and a
@@ -280,110 +153,4 @@ pub fn scene_view_files(
     }
     files.push(("cameras.json".into(), encode_json(&specs, dir).into_bytes()));
     Ok(files)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The bug: UVs outside [0, 1]² left their faces out of the atlas without a word. Now
-    /// faces of other UDIM tiles get their own atlas, and the warning counts the faces no
-    /// tile holds whole.
-    #[test]
-    fn faces_of_no_uv_tile_are_reported() {
-        let inside = [[0.0, 0.0], [1.0, 0.5], [0.5, 1.0]];
-        let tile_1002 = [[1.5, 0.0], [1.2, 0.5], [1.0001, 1.0]];
-        assert_eq!(uv_outside_warning(&[inside, tile_1002].concat()), None);
-        let across = [[0.5, 0.0], [1.2, 0.5], [0.9, 1.0]];
-        assert_eq!(
-            uv_outside_warning(&[inside, across].concat()).as_deref(),
-            Some(
-                "1 of 2 faces have UV corners in more than one UDIM tile or outside tiles \
-                 1001-1100: they are missing from the atlas, in part or whole (the vertex \
-                 colours in texture.ply are complete)"
-            )
-        );
-        let nan = [[f64::NAN, 0.0], [0.0, 0.0], [0.0, 1.0]];
-        assert!(uv_outside_warning(&nan).is_some());
-    }
-
-    /// Two unit squares, one in tile 1001 and one in tile 1002, and a face across both.
-    fn two_tile_square() -> (TriMesh, Vec<[f64; 2]>) {
-        let mesh = TriMesh::new(
-            vec![[0.0; 3], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
-            vec![[0, 1, 2], [0, 2, 3], [0, 1, 3]],
-        )
-        .expect("valid mesh");
-        let uvs = [
-            [[0.1, 0.1], [0.9, 0.1], [0.9, 0.9]],
-            [[1.1, 0.1], [1.9, 0.9], [1.1, 0.9]],
-            [[0.5, 0.1], [1.5, 0.1], [0.5, 0.9]],
-        ]
-        .concat();
-        (mesh, uvs)
-    }
-
-    #[test]
-    fn uvs_in_two_udim_tiles_get_an_atlas_and_a_material_each() {
-        let (mesh, uvs) = two_tile_square();
-        let colors = [[0.25, 0.5, 0.75]; 4];
-        let files = textured_files(&mesh, &uvs, &colors, AtlasFormat::Png).expect("encodes");
-        let names: Vec<&str> = files.iter().map(|f| f.0.as_str()).collect();
-        assert_eq!(
-            names,
-            [
-                "texture_atlas.1001.png",
-                "texture_atlas.1002.png",
-                "texture.obj",
-                "texture.mtl"
-            ]
-        );
-        let text = |k: usize| String::from_utf8(files[k].1.clone()).expect("utf-8");
-        let (obj, mtl) = (text(2), text(3));
-        assert!(mtl.contains("newmtl tile1001\n"), "{mtl}");
-        assert!(mtl.contains("map_Kd texture_atlas.1001.png\n"), "{mtl}");
-        assert!(mtl.contains("newmtl tile1002\n"), "{mtl}");
-        assert!(mtl.contains("map_Kd texture_atlas.1002.png\n"), "{mtl}");
-        assert!(mtl.ends_with("newmtl untextured\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\n"));
-        let uses: Vec<&str> = obj.lines().filter(|l| l.starts_with("usemtl")).collect();
-        assert_eq!(
-            uses,
-            ["usemtl tile1001", "usemtl tile1002", "usemtl untextured"]
-        );
-        assert!(obj.contains("mtllib texture.mtl\n"));
-        // Each tile's image holds its square's colour at its centre.
-        // Each tile's image holds its triangle's colour inside it and black far from it.
-        for (k, inside, outside) in [(0, [0.75, 0.3], [0.25, 0.7]), (1, [0.25, 0.7], [0.75, 0.3])] {
-            let img = image::load_from_memory(&files[k].1).expect("PNG").to_rgb8();
-            assert_eq!(img.dimensions(), (ATLAS_SIZE, ATLAS_SIZE));
-            let at = |uv: [f64; 2]| {
-                let s = ATLAS_SIZE as f64;
-                img.get_pixel((uv[0] * s) as u32, ((1.0 - uv[1]) * s) as u32)
-                    .0
-            };
-            assert_eq!(at(inside), [64, 128, 191], "tile {k}");
-            assert_eq!(at(outside), [0, 0, 0], "tile {k}");
-        }
-        // The OBJ reads back with the mesh's UVs.
-        let back =
-            crate::mesh::io::parse_obj(obj.as_bytes(), Path::new("texture.obj")).expect("reads");
-        assert_eq!(back.mesh.n_faces(), 3);
-        assert_eq!(back.attributes.corner_uvs.as_deref(), Some(&uvs[..]));
-    }
-
-    #[test]
-    fn uvs_in_the_unit_square_keep_one_atlas() {
-        let (mesh, mut uvs) = two_tile_square();
-        uvs.iter_mut().for_each(|uv| uv[0] /= 2.0);
-        let colors = [[0.25, 0.5, 0.75]; 4];
-        let files = textured_files(&mesh, &uvs, &colors, AtlasFormat::Exr).expect("encodes");
-        let names: Vec<&str> = files.iter().map(|f| f.0.as_str()).collect();
-        assert_eq!(names, ["texture_atlas.exr", "texture.obj", "texture.mtl"]);
-        let mtl = String::from_utf8(files[2].1.clone()).expect("utf-8");
-        assert_eq!(
-            mtl,
-            "# written by texstitch\nnewmtl stitched\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\n\
-             map_Kd texture_atlas.exr\n"
-        );
-    }
 }

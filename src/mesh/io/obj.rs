@@ -12,9 +12,11 @@
 //! [`Attributes::vertex_colors`]); `vt u [v [w]]`; `f` corners `a`, `a/b`, `a//c`, `a/b/c` with
 //! positive (1-based) or negative (relative) indices, polygons fan-triangulated. When every
 //! face has texture indices they become [`Attributes::corner_uvs`] (3 per triangle), so a
-//! position keeps one vertex even where UVs differ across a seam. Normals, groups, objects,
-//! smoothing groups and materials are ignored (a missing `.mtl` never matters); `l`/`p`
-//! elements and free-form statements are skipped with a warning.
+//! position keeps one vertex even where UVs differ across a seam. When faces use more than one
+//! material (`usemtl`), each face's material becomes [`Attributes::face_materials`] (texture
+//! pages of photogrammetry meshes). Normals, groups, objects, smoothing groups and the `.mtl`
+//! file itself are ignored (a missing `.mtl` never matters); `l`/`p` elements and free-form
+//! statements are skipped with a warning.
 //!
 //! Write: [`encode_obj`] / [`write_obj`] emit `v` lines (with colours when present), `vt` lines
 //! from vertex UVs or (deduplicated) corner UVs, and `f` lines. Scalar fields are not written
@@ -24,7 +26,7 @@ use super::assemble::{fan, fan_corners, finish, repeated_vertex, RawMesh};
 use super::atomic::write_atomic;
 use super::text::{lines, parse_error, parse_f64, parse_i64, show, tokens};
 use crate::error::MeshError;
-use crate::mesh::{Attributes, LoadedMesh, TriMesh};
+use crate::mesh::{Attributes, FaceMaterials, LoadedMesh, TriMesh};
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -76,6 +78,14 @@ struct ObjReader<'p> {
     poly: Vec<u32>,
     poly_vt: Vec<u32>,
     scratch: Vec<u32>,
+    /// Material names in order of first use by a face.
+    materials: Vec<String>,
+    /// The material named by the last `usemtl`, until a face uses it.
+    pending_material: Option<String>,
+    /// Index into `materials` of the faces being read (`None` until a face resolves it).
+    current_material: Option<u32>,
+    /// Material of each triangle.
+    triangle_materials: Vec<u32>,
 }
 
 /// Which index list of a face corner is being resolved.
@@ -120,6 +130,10 @@ impl<'p> ObjReader<'p> {
             poly: Vec::new(),
             poly_vt: Vec::new(),
             scratch: Vec::new(),
+            materials: Vec::new(),
+            pending_material: None,
+            current_material: None,
+            triangle_materials: Vec::new(),
         }
     }
 
@@ -136,8 +150,9 @@ impl<'p> ObjReader<'p> {
                 b"v" => self.vertex(toks, line)?,
                 b"vt" => self.texcoord(toks, line)?,
                 b"f" | b"fo" => self.face(toks, line)?,
-                b"vn" | b"vp" | b"o" | b"g" | b"s" | b"usemtl" | b"mtllib" | b"usemap"
-                | b"maplib" | b"mg" | b"lod" | b"shadow_obj" | b"trace_obj" => {}
+                b"usemtl" => self.use_material(toks.next()),
+                b"vn" | b"vp" | b"o" | b"g" | b"s" | b"mtllib" | b"usemap" | b"maplib" | b"mg"
+                | b"lod" | b"shadow_obj" | b"trace_obj" => {}
                 b"l" | b"p" => self.skipped_elements += 1,
                 other => {
                     self.skipped_statements += 1;
@@ -262,7 +277,35 @@ impl<'p> ObjReader<'p> {
         }
         self.n_polygons += usize::from(n > 3);
         fan(&self.poly, &mut self.raw.triangles);
+        let material = self.face_material();
+        let triangles = self.raw.triangles.len();
+        self.triangle_materials.resize(triangles, material);
         Ok(())
+    }
+
+    /// `usemtl name`: the faces that follow use material `name` (`default` when unnamed; lossy
+    /// UTF-8 with control characters escaped, so that printing a name is safe).
+    fn use_material(&mut self, name: Option<&[u8]>) {
+        let name = name.map_or("default".into(), printable_name);
+        self.pending_material = Some(name);
+        self.current_material = None;
+    }
+
+    /// The index of the material of the face being read, registering its name on first use.
+    fn face_material(&mut self) -> u32 {
+        if let Some(k) = self.current_material {
+            return k;
+        }
+        let name = self.pending_material.take().unwrap_or("default".into());
+        let k = match self.materials.iter().position(|m| *m == name) {
+            Some(k) => k,
+            None => {
+                self.materials.push(name);
+                self.materials.len() - 1
+            }
+        };
+        self.current_material = Some(k as u32);
+        k as u32
     }
 
     /// Resolves a 1-based or negative (relative) index to 0-based.
@@ -389,6 +432,12 @@ impl<'p> ObjReader<'p> {
                 self.faces_without_vt, self.n_faces
             ));
         }
+        if self.materials.len() > 1 {
+            self.raw.attributes.face_materials = Some(FaceMaterials {
+                names: std::mem::take(&mut self.materials),
+                of_face: std::mem::take(&mut self.triangle_materials),
+            });
+        }
         if self.n_polygons > 0 {
             self.raw.warn(format!(
                 "{} polygon(s) with more than 3 vertices fan-triangulated",
@@ -410,6 +459,20 @@ impl<'p> ObjReader<'p> {
         }
         Ok(self.raw)
     }
+}
+
+/// `name` as lossy UTF-8 with control characters escaped (`\u{1b}`), whole (unlike
+/// [`show`], which cuts long tokens).
+fn printable_name(name: &[u8]) -> String {
+    let mut out = String::with_capacity(name.len());
+    for c in String::from_utf8_lossy(name).chars() {
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 /// Encodes `mesh` and `attrs` as OBJ text: `v x y z [r g b]` per vertex; `vt` lines from
@@ -592,6 +655,21 @@ mod tests {
         let spaced = ["a b".to_string()];
         assert!(err(with(&[0, 0], &spaced, "m.mtl")).contains("'a b' is empty or holds"));
         assert!(err(with(&[0, 0], &names, "")).contains("'' is empty or holds white space"));
+    }
+
+    #[test]
+    fn faces_keep_their_material_when_there_are_several() {
+        let m = parse(
+            "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nusemtl page_1\nf 1 2 3 4\n\
+             usemtl page_0\nusemtl page\x1b_2\nf 1 3 4\nusemtl page_1\nf 2 3 4\n",
+        )
+        .expect("valid");
+        let fm = m.attributes.face_materials.expect("several materials");
+        assert_eq!(fm.names, ["default", "page_1", "page\\u{1b}_2"]);
+        assert_eq!(fm.of_face, [0, 1, 1, 2, 1]);
+        // One material (or none) is no information.
+        let one = parse("v 0 0 0\nv 1 0 0\nv 1 1 0\nusemtl a\nf 1 2 3\nusemtl b\n").expect("ok");
+        assert_eq!(one.attributes.face_materials, None);
     }
 
     #[test]

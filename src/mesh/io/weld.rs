@@ -4,7 +4,7 @@
 
 use super::assemble::{finish, RawMesh};
 use crate::error::MeshError;
-use crate::mesh::{Attributes, LoadedMesh, MeshWarning};
+use crate::mesh::{Attributes, FaceMaterials, LoadedMesh, MeshWarning};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -46,7 +46,7 @@ impl Welder {
 /// vertex, its index in the welded mesh). Welded vertices keep the first copy's position order,
 /// colour, UV and scalar values; per-corner UVs are kept, so texture seams survive as UV
 /// discontinuities on a connected surface. Triangles whose corners collapse onto fewer than
-/// three distinct vertices are dropped (with their corner UVs). Warnings: the input's reader
+/// three distinct vertices are dropped (with their corner UVs and materials). Warnings: the input's reader
 /// warnings, one noting the weld (and any dropped triangles), then [`crate::mesh::validate()`]'s
 /// on the welded mesh.
 ///
@@ -105,7 +105,8 @@ pub fn weld_by_position(loaded: &LoadedMesh) -> Result<(LoadedMesh, Vec<u32>), M
     Ok((welded, old_to_new))
 }
 
-/// Per-vertex attributes from the first copy of each welded vertex; corner UVs of kept faces.
+/// Per-vertex attributes from the first copy of each welded vertex; corner UVs and materials
+/// of kept faces.
 fn weld_attributes(
     a: &Attributes,
     old_to_new: &[u32],
@@ -137,6 +138,10 @@ fn weld_attributes(
             .iter()
             .map(|(name, s)| (name.clone(), first.iter().map(|&o| s[o as usize]).collect()))
             .collect(),
+        face_materials: a.face_materials.as_ref().map(|m| FaceMaterials {
+            names: m.names.clone(),
+            of_face: kept_faces.iter().map(|&f| m.of_face[f]).collect(),
+        }),
     }
 }
 
@@ -164,6 +169,19 @@ mod tests {
             .warnings
             .iter()
             .any(|x| matches!(x, MeshWarning::SeveralComponents { .. })));
+    }
+
+    #[test]
+    fn welding_keeps_the_materials_of_the_kept_faces() {
+        // Face 2 collapses (vertices 1 and 4 share a position) and is dropped with its
+        // material.
+        let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 0 0\nv 1 1 0\n\
+                    usemtl a\nf 1 2 3\nusemtl b\nf 2 4 3\nusemtl c\nf 4 5 3\n";
+        let loaded = parse_obj(text.as_bytes(), Path::new("m.obj")).expect("valid");
+        let (w, _) = weld_by_position(&loaded).expect("weld");
+        let fm = w.attributes.face_materials.expect("materials kept");
+        assert_eq!(fm.names, ["a", "b", "c"]);
+        assert_eq!(fm.of_face, [0, 2]);
     }
 
     #[test]
