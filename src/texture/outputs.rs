@@ -22,7 +22,7 @@ use std::path::Path;
 /// An output file: its name inside the output folder and its content.
 pub type OutputFile = (String, Vec<u8>);
 
-pub use super::textured::{uv_outside_warning, AtlasFormat, ATLAS_GUTTER, ATLAS_SIZE};
+pub use super::textured::{AtlasFormat, ATLAS_GUTTER, ATLAS_SIZE};
 
 /// What the output files of a stitch are made from.
 #[derive(Debug, Clone, Copy)]
@@ -59,7 +59,8 @@ pub struct StitchFiles {
     /// (view name, PSNR in dB) of each render inside the silhouette and the photo's valid
     /// pixels ([`ViewImage::valid_mask`] with the pipeline's colour key).
     pub render_psnr: Vec<(String, f64)>,
-    /// Warnings about the outputs (faces in no atlas, [`uv_outside_warning`]).
+    /// Warnings about the outputs (faces in no atlas, too many atlas images:
+    /// [`super::textured::TexturedFiles`]).
     pub warnings: Vec<String>,
 }
 
@@ -117,14 +118,9 @@ pub fn stitch_files(o: &OutputInputs) -> Result<StitchFiles, TextureError> {
     }
     let mut warnings = Vec::new();
     if let Some(uvs) = o.corner_uvs {
-        files.extend(textured_files(
-            mesh,
-            uvs,
-            o.face_materials,
-            colors,
-            o.atlas,
-        )?);
-        warnings.extend(uv_outside_warning(uvs));
+        let textured = textured_files(mesh, uvs, o.face_materials, colors, o.atlas)?;
+        files.extend(textured.files);
+        warnings.extend(textured.warnings);
     }
     Ok(StitchFiles {
         files,

@@ -22,6 +22,7 @@ use crate::mesh::io::{encode_obj_with_materials, ObjMaterials};
 use crate::mesh::udim::{face_tile, tile_faces_among, tile_origin};
 use crate::mesh::{Attributes, FaceMaterials};
 use crate::TriMesh;
+use rayon::prelude::*;
 
 /// Image format of the texture atlas.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -82,34 +83,65 @@ pub fn uv_outside_warning(uvs: &[[f64; 2]]) -> Option<String> {
     })
 }
 
+/// Most atlas images a stitch writes (texture pages × UDIM tiles): each is a
+/// [`ATLAS_SIZE`]² file, and an OBJ with thousands of materials would otherwise write
+/// thousands of them.
+pub const MAX_ATLAS_IMAGES: usize = 1000;
+
+/// The textured outputs of a stitch: the files, and warnings about faces they leave out.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TexturedFiles {
+    /// The atlas images, then `texture.obj` and `texture.mtl`; empty when more than
+    /// [`MAX_ATLAS_IMAGES`] images would be needed.
+    pub files: Vec<OutputFile>,
+    /// Faces in no atlas ([`uv_outside_warning`]), or too many images.
+    pub warnings: Vec<String>,
+}
+
 /// The atlas images, then `texture.obj` (with `uvs`, 3 · #F, and `usemtl` per face) and
 /// `texture.mtl`, for the stitched `colors` (#V) of `mesh` (see the module doc for the
-/// layouts). `materials`: the faces' materials when the input has several. Errors: lengths
-/// that do not match the mesh, encoding failures. Cost: O(#F) plus one
-/// [`ATLAS_SIZE`]² bake per image, images in parallel.
+/// layouts). `materials`: the faces' materials when the input has several. More than
+/// [`MAX_ATLAS_IMAGES`] images: no files, and a warning. Errors: lengths that do not match
+/// the mesh, encoding failures. Cost: O(#F) plus one [`ATLAS_SIZE`]² bake and encoding per
+/// image, images in parallel (each image is encoded as soon as it is baked).
 pub fn textured_files(
     mesh: &TriMesh,
     uvs: &[[f64; 2]],
     materials: Option<&FaceMaterials>,
     colors: &[[f32; 3]],
     format: AtlasFormat,
-) -> Result<Vec<OutputFile>, TextureError> {
+) -> Result<TexturedFiles, TextureError> {
     let layout = Layout::new(mesh, uvs, materials.filter(|m| m.names.len() > 1))?;
-    let pages: Vec<AtlasPage> = layout
+    if layout.pages.len() > MAX_ATLAS_IMAGES {
+        let warning = format!(
+            "no texture.obj or atlas written: the mesh needs {} atlas images (materials × UDIM \
+             tiles), more than {MAX_ATLAS_IMAGES} (texture.ply holds the colours)",
+            layout.pages.len()
+        );
+        return Ok(TexturedFiles {
+            files: Vec::new(),
+            warnings: vec![warning],
+        });
+    }
+    let encoded: Vec<Result<OutputFile, TextureError>> = layout
         .pages
-        .iter()
-        .map(|p| AtlasPage {
-            faces: &p.faces,
-            origin: p.tile.map_or([0.0, 0.0], tile_origin),
+        .par_iter()
+        .map(|p| {
+            let page = AtlasPage {
+                faces: &p.faces,
+                origin: p.tile.map_or([0.0, 0.0], tile_origin),
+            };
+            let baked = bake_atlas_pages(mesh, uvs, colors, ATLAS_SIZE, ATLAS_GUTTER, &[page])?;
+            let file = format!("{}.{}", p.file_stem, format.extension());
+            Ok((file, format.encode(&baked[0].0)?))
         })
         .collect();
-    let baked = bake_atlas_pages(mesh, uvs, colors, ATLAS_SIZE, ATLAS_GUTTER, &pages)?;
     let mut files = Vec::with_capacity(layout.pages.len() + 2);
     let mut mtl = String::from("# written by texstitch\n");
-    for (page, (image, _)) in layout.pages.iter().zip(&baked) {
-        let file = format!("{}.{}", page.file_stem, format.extension());
-        mtl.push_str(&material(&page.material, Some(&file)));
-        files.push((file, format.encode(image)?));
+    for (page, file) in layout.pages.iter().zip(encoded) {
+        let file = file?;
+        mtl.push_str(&material(&page.material, Some(&file.0)));
+        files.push(file);
     }
     if let Some(name) = &layout.untextured {
         mtl.push_str(&material(name, None));
@@ -126,7 +158,10 @@ pub fn textured_files(
     let obj = encode_obj_with_materials(mesh, &attrs, obj_materials)?;
     files.push(("texture.obj".to_string(), obj.into_bytes()));
     files.push(("texture.mtl".to_string(), mtl.into_bytes()));
-    Ok(files)
+    Ok(TexturedFiles {
+        files,
+        warnings: uv_outside_warning(uvs).into_iter().collect(),
+    })
 }
 
 /// One atlas image: its faces, its UDIM tile (`None`: the unit square, no tile split), its
@@ -311,7 +346,9 @@ mod tests {
     fn uvs_in_two_udim_tiles_get_an_atlas_and_a_material_each() {
         let (mesh, uvs) = two_tile_square();
         let colors = [[0.25, 0.5, 0.75]; 4];
-        let files = textured_files(&mesh, &uvs, None, &colors, AtlasFormat::Png).expect("encodes");
+        let files = textured_files(&mesh, &uvs, None, &colors, AtlasFormat::Png)
+            .expect("encodes")
+            .files;
         let names: Vec<&str> = files.iter().map(|f| f.0.as_str()).collect();
         assert_eq!(
             names,
@@ -360,7 +397,9 @@ mod tests {
         let (mesh, mut uvs) = two_tile_square();
         uvs.iter_mut().for_each(|uv| uv[0] /= 2.0);
         let colors = [[0.25, 0.5, 0.75]; 4];
-        let files = textured_files(&mesh, &uvs, None, &colors, AtlasFormat::Exr).expect("encodes");
+        let files = textured_files(&mesh, &uvs, None, &colors, AtlasFormat::Exr)
+            .expect("encodes")
+            .files;
         let names: Vec<&str> = files.iter().map(|f| f.0.as_str()).collect();
         assert_eq!(names, ["texture_atlas.exr", "texture.obj", "texture.mtl"]);
         let mtl = String::from_utf8(files[2].1.clone()).expect("utf-8");
@@ -393,7 +432,8 @@ mod tests {
         };
         let colors = [[0.25, 0.5, 0.75]; 4];
         let files = textured_files(&mesh, &uvs, Some(&materials), &colors, AtlasFormat::Png)
-            .expect("encodes");
+            .expect("encodes")
+            .files;
         assert_eq!(
             names(&files),
             [
@@ -437,7 +477,8 @@ mod tests {
         };
         let colors = [[0.25, 0.5, 0.75]; 4];
         let files = textured_files(&mesh, &uvs, Some(&materials), &colors, AtlasFormat::Exr)
-            .expect("encodes");
+            .expect("encodes")
+            .files;
         assert_eq!(
             names(&files),
             [
@@ -464,8 +505,9 @@ mod tests {
             names: vec!["tile1001".into(), "b".into()],
             of_face: vec![0, 0, 1],
         };
-        let files =
-            textured_files(&mesh, &uvs, Some(&taken), &colors, AtlasFormat::Png).expect("encodes");
+        let files = textured_files(&mesh, &uvs, Some(&taken), &colors, AtlasFormat::Png)
+            .expect("encodes")
+            .files;
         let mtl = text(&files, "texture.mtl");
         let defined: Vec<&str> = mtl.lines().filter(|l| l.starts_with("newmtl")).collect();
         assert_eq!(
@@ -485,5 +527,28 @@ mod tests {
             .expect_err("refused")
             .to_string()
             .contains("face 1 has material 2 of 2"));
+    }
+
+    #[test]
+    fn too_many_pages_write_no_atlas_and_say_why() {
+        let mesh = crate::shapes::icosphere(3, 1.0);
+        let n = mesh.n_faces();
+        assert!(n > MAX_ATLAS_IMAGES);
+        let uvs = [[0.25, 0.25], [0.75, 0.25], [0.25, 0.75]].repeat(n);
+        let materials = FaceMaterials {
+            names: (0..n).map(|k| format!("m{k}")).collect(),
+            of_face: (0..n as u32).collect(),
+        };
+        let colors = vec![[0.5; 3]; mesh.n_vertices()];
+        let t = textured_files(&mesh, &uvs, Some(&materials), &colors, AtlasFormat::Png)
+            .expect("not an error");
+        assert!(t.files.is_empty());
+        assert_eq!(
+            t.warnings,
+            [format!(
+                "no texture.obj or atlas written: the mesh needs {n} atlas images (materials × \
+                 UDIM tiles), more than 1000 (texture.ply holds the colours)"
+            )]
+        );
     }
 }
