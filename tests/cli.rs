@@ -1138,3 +1138,29 @@ fn an_unwritable_standard_error_does_not_stop_a_run() {
     assert!(outdir.join("labels.txt").is_file());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn info_lists_the_materials_of_an_obj_with_several() {
+    let dir = temp_dir("materials");
+    let obj = dir.join("pages.obj");
+    let mut body = String::from("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n");
+    for k in 0..12 {
+        body.push_str(&format!("usemtl page{k}\nf 1 2 3\n"));
+    }
+    std::fs::write(&obj, body).expect("writes");
+    let out = meshpatch(&["info", obj.to_str().expect("utf-8 path")]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let printed = text(&out.stdout);
+    assert!(
+        printed.contains(
+            "materials: 12 (page0, page1, page2, page3, page4, page5, page6, page7, page8, \
+             page9, ... (2 more))"
+        ),
+        "{printed}"
+    );
+    let out = meshpatch(&["info", "--json", obj.to_str().expect("utf-8 path")]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(v["materials"].as_array().map(Vec::len), Some(12));
+    assert_eq!(v["materials"][11], "page11");
+    std::fs::remove_dir_all(&dir).ok();
+}

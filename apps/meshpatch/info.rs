@@ -74,7 +74,16 @@ pub fn run(args: Args) -> Result<()> {
             yes(a.corner_uvs.is_some())
         )?;
         if let Some(m) = &a.face_materials {
-            let names = m.names.join(", ");
+            let mut names = m
+                .names
+                .iter()
+                .take(10)
+                .cloned()
+                .collect::<Vec<_>>()
+                .join(", ");
+            if m.names.len() > 10 {
+                names.push_str(&format!(", ... ({} more)", m.names.len() - 10));
+            }
             writeln!(text, "materials: {} ({names})", m.names.len())?;
         }
         writeln!(text, "warnings: {}", warnings.len())?;

@@ -51,44 +51,49 @@ pub struct TileFaces {
 /// no tile ([`face_tile`]) are left out. Returns an empty list when `corner_uvs` does not
 /// have 3 · #F entries. Cost: O(#V + #F log #F).
 pub fn tile_faces(mesh: &TriMesh, corner_uvs: &[[f64; 2]]) -> Vec<TileFaces> {
-    let all: Vec<usize> = (0..mesh.n_faces()).collect();
-    tile_faces_among(mesh, corner_uvs, &all)
+    let class = vec![0; mesh.n_faces()];
+    let groups = tile_faces_by_class(mesh, corner_uvs, &class);
+    groups.into_iter().map(|(_, t)| t).collect()
 }
 
-/// [`tile_faces`] restricted to `faces` (indices below #F; e.g. the faces of one material).
-/// Cost: O(#V + #F + k log k) for k faces.
-pub fn tile_faces_among(
+/// [`tile_faces`] split by a class of each face (`class`, #F; e.g. its material), as
+/// (class, faces of one tile) in increasing (class, tile) order. Returns an empty list when
+/// `corner_uvs` does not have 3 · #F entries or `class` not #F. Cost: O(#V + #F log #F).
+pub fn tile_faces_by_class(
     mesh: &TriMesh,
     corner_uvs: &[[f64; 2]],
-    faces: &[usize],
-) -> Vec<TileFaces> {
-    if corner_uvs.len() != 3 * mesh.n_faces() {
+    class: &[u32],
+) -> Vec<(u32, TileFaces)> {
+    let n = mesh.n_faces();
+    if corner_uvs.len() != 3 * n || class.len() != n {
         return Vec::new();
     }
     let comp = mesh.components();
     let areas = mesh.face_areas();
-    let mut keyed: Vec<(u32, u32, usize)> = faces
-        .iter()
-        .filter(|&&t| t < mesh.n_faces())
-        .filter_map(|&t| {
+    let mut keyed: Vec<(u32, u32, u32, usize)> = (0..n)
+        .filter_map(|t| {
             let tile = face_tile(corner_uvs, t)?;
-            Some((tile, comp[mesh.triangles()[t][0] as usize], t))
+            Some((class[t], tile, comp[mesh.triangles()[t][0] as usize], t))
         })
         .collect();
     keyed.sort_unstable();
     keyed
-        .chunk_by(|a, b| a.0 == b.0)
-        .map(|group| TileFaces {
-            tile: group[0].0,
-            faces: largest_component_last(group, areas),
+        .chunk_by(|a, b| (a.0, a.1) == (b.0, b.1))
+        .map(|group| {
+            let faces: Vec<(u32, usize)> = group.iter().map(|k| (k.2, k.3)).collect();
+            let tile = TileFaces {
+                tile: group[0].1,
+                faces: largest_component_last(&faces, areas),
+            };
+            (group[0].0, tile)
         })
         .collect()
 }
 
-/// The faces of `group` ((tile, component, face), sorted) with the largest component's last.
-fn largest_component_last(group: &[(u32, u32, usize)], areas: &[f64]) -> Vec<usize> {
+/// The faces of `group` ((component, face), sorted) with the largest component's last.
+fn largest_component_last(group: &[(u32, usize)], areas: &[f64]) -> Vec<usize> {
     let mut by_comp: Vec<(u32, f64)> = Vec::new();
-    for &(_, c, t) in group {
+    for &(c, t) in group {
         match by_comp.last_mut() {
             Some((last, a)) if *last == c => *a += areas[t],
             _ => by_comp.push((c, areas[t])),
@@ -100,9 +105,9 @@ fn largest_component_last(group: &[(u32, u32, usize)], areas: &[f64]) -> Vec<usi
         .map_or(0, |m| m.0);
     group
         .iter()
-        .filter(|k| k.1 != main)
-        .chain(group.iter().filter(|k| k.1 == main))
-        .map(|k| k.2)
+        .filter(|k| k.0 != main)
+        .chain(group.iter().filter(|k| k.0 == main))
+        .map(|k| k.1)
         .collect()
 }
 
@@ -179,9 +184,16 @@ mod tests {
             ]
         );
         assert!(tile_faces(&mesh, &uvs[..3]).is_empty());
-        let some = tile_faces_among(&mesh, &uvs, &[2, 1, 7]);
-        assert_eq!(some.len(), 2);
-        assert_eq!((some[0].tile, &some[0].faces[..]), (1001, &[1][..]));
-        assert_eq!((some[1].tile, &some[1].faces[..]), (1002, &[2][..]));
+        // Face 0 in class 1: tile 1001 splits into class 0 (face 1) and class 1 (face 0).
+        let split = tile_faces_by_class(&mesh, &uvs, &[1, 0, 0]);
+        let summary: Vec<(u32, u32, Vec<usize>)> = split
+            .into_iter()
+            .map(|(c, t)| (c, t.tile, t.faces))
+            .collect();
+        assert_eq!(
+            summary,
+            [(0, 1001, vec![1]), (0, 1002, vec![2]), (1, 1001, vec![0])]
+        );
+        assert!(tile_faces_by_class(&mesh, &uvs, &[0, 0]).is_empty());
     }
 }

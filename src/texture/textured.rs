@@ -19,10 +19,11 @@ use super::error::TextureError;
 use super::outputs::{png_bytes, OutputFile};
 use super::views::ViewImage;
 use crate::mesh::io::{encode_obj_with_materials, ObjMaterials};
-use crate::mesh::udim::{face_tile, tile_faces_among, tile_origin};
+use crate::mesh::udim::{face_tile, tile_faces_by_class, tile_origin};
 use crate::mesh::{Attributes, FaceMaterials};
 use crate::TriMesh;
 use rayon::prelude::*;
+use std::collections::HashSet;
 
 /// Image format of the texture atlas.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -204,36 +205,37 @@ impl Layout {
             };
             attrs.check(mesh.n_vertices(), n_faces)?;
         }
-        let material_of = |f: usize| materials.map_or(0, |m| m.of_face[f] as usize);
-        let n_materials = materials.map_or(1, |m| m.names.len());
-        let mut by_material = vec![Vec::new(); n_materials];
-        for f in 0..n_faces {
-            by_material[material_of(f)].push(f);
-        }
+        let class: Vec<u32> = match materials {
+            Some(m) => m.of_face.clone(),
+            None => vec![0; n_faces],
+        };
+        let base = |k: u32| materials.map(|m| (k, m.names[k as usize].as_str()));
         let tiled = (0..n_faces).any(|f| face_tile(uvs, f).is_some_and(|t| t != 1001));
         let mut names = Names::default();
         let mut pages = Vec::new();
-        for (k, faces) in by_material.into_iter().enumerate() {
-            if faces.is_empty() {
-                continue;
+        if !tiled {
+            let mut by_material = vec![Vec::new(); materials.map_or(1, |m| m.names.len())];
+            for (f, &k) in class.iter().enumerate() {
+                by_material[k as usize].push(f);
             }
-            let base = materials.map(|m| (k, m.names[k].as_str()));
-            if !tiled {
-                let (file_stem, material) = match base {
+            for (k, faces) in by_material.into_iter().enumerate() {
+                if faces.is_empty() {
+                    continue;
+                }
+                let (file_stem, material) = match base(k as u32) {
                     None => ("texture_atlas".to_string(), "stitched".to_string()),
                     Some((k, name)) => (format!("texture_atlas.m{k}"), name.to_string()),
                 };
-                let material = names.unique(material);
                 pages.push(Page {
                     faces,
                     tile: None,
                     file_stem,
-                    material,
+                    material: names.unique(material),
                 });
-                continue;
             }
-            for t in tile_faces_among(mesh, uvs, &faces) {
-                let (file_stem, material) = match base {
+        } else {
+            for (k, t) in tile_faces_by_class(mesh, uvs, &class) {
+                let (file_stem, material) = match base(k) {
                     None => (
                         format!("texture_atlas.{}", t.tile),
                         format!("tile{}", t.tile),
@@ -243,12 +245,11 @@ impl Layout {
                         format!("{name}_{}", t.tile),
                     ),
                 };
-                let material = names.unique(material);
                 pages.push(Page {
                     faces: t.faces,
                     tile: Some(t.tile),
                     file_stem,
-                    material,
+                    material: names.unique(material),
                 });
             }
         }
@@ -279,7 +280,7 @@ impl Layout {
 
 /// Material names handed out so far, kept distinct.
 #[derive(Default)]
-struct Names(Vec<String>);
+struct Names(HashSet<String>);
 
 impl Names {
     /// `name`, or `name_2`, `name_3` … when taken.
@@ -290,7 +291,7 @@ impl Names {
             candidate = format!("{name}_{k}");
             k += 1;
         }
-        self.0.push(candidate.clone());
+        self.0.insert(candidate.clone());
         candidate
     }
 }

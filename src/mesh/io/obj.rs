@@ -80,6 +80,8 @@ struct ObjReader<'p> {
     scratch: Vec<u32>,
     /// Material names in order of first use by a face.
     materials: Vec<String>,
+    /// The index of each name in `materials`.
+    material_index: HashMap<String, u32>,
     /// The material named by the last `usemtl`, until a face uses it.
     pending_material: Option<String>,
     /// Index into `materials` of the faces being read (`None` until a face resolves it).
@@ -131,6 +133,7 @@ impl<'p> ObjReader<'p> {
             poly_vt: Vec::new(),
             scratch: Vec::new(),
             materials: Vec::new(),
+            material_index: HashMap::new(),
             pending_material: None,
             current_material: None,
             triangle_materials: Vec::new(),
@@ -297,15 +300,17 @@ impl<'p> ObjReader<'p> {
             return k;
         }
         let name = self.pending_material.take().unwrap_or("default".into());
-        let k = match self.materials.iter().position(|m| *m == name) {
-            Some(k) => k,
+        let k = match self.material_index.get(&name) {
+            Some(&k) => k,
             None => {
+                let k = self.materials.len() as u32;
+                self.material_index.insert(name.clone(), k);
                 self.materials.push(name);
-                self.materials.len() - 1
+                k
             }
         };
-        self.current_material = Some(k as u32);
-        k as u32
+        self.current_material = Some(k);
+        k
     }
 
     /// Resolves a 1-based or negative (relative) index to 0-based.
