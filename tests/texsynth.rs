@@ -37,6 +37,7 @@ fn fixture() -> &'static Fixture {
             mesh: shape.mesh,
             textures,
             uvs: None,
+            warnings: Vec::new(),
         };
         let target = PcaModel::fit(&db.textures).unwrap().sample(1, 0).0;
         Fixture {
@@ -296,6 +297,7 @@ fn ict_face_hybrid_is_symmetric_detailed_and_faithful() {
         mesh,
         textures,
         uvs: None,
+        warnings: Vec::new(),
     };
     let s = synthesize(&db, &target, &partner, &SynthOptions::default(), &|_| {}).unwrap();
     let q = evaluate(&db, &target, &s);
@@ -445,6 +447,7 @@ fn options_are_checked_before_any_work() {
         uvs: None,
         names: Vec::new(),
         textures: Vec::new(),
+        warnings: Vec::new(),
     };
     let small_target = Texture::from_colors(&[[0.5; 3]; 3]);
     for (opts, want) in cases {
@@ -721,4 +724,33 @@ fn make_database_refuses_absurd_counts_files_in_the_way_and_flat_meshes() {
     assert_eq!(code, Some(1), "{e}");
     assert!(e.contains("flat.obj"), "{e}");
     assert!(!d.join("db").exists());
+}
+
+/// A subject textured by one image whose faces use two materials (texture pages) samples
+/// every face from that image: the database says so.
+#[test]
+fn one_image_for_several_texture_pages_is_warned_about() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n";
+    let pages = format!("{quad}usemtl a\nf 1/1 2/2 3/3\nusemtl b\nf 1/1 3/3 4/4\n");
+    let one = format!("{quad}f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n");
+    std::fs::write(d.join("pages.obj"), pages).unwrap();
+    std::fs::write(d.join("one.obj"), one).unwrap();
+    image::RgbImage::from_pixel(4, 4, image::Rgb([90, 60, 30]))
+        .save(d.join("skin.png"))
+        .unwrap();
+    std::fs::write(
+        d.join("manifest.txt"),
+        "pages.obj skin.png\none.obj skin.png\n",
+    )
+    .unwrap();
+    let db = load_database(d).unwrap();
+    assert_eq!(
+        db.warnings,
+        [
+            "subject pages.obj: its faces use 2 materials (texture pages) but it has one image: \
+          every face samples that image"
+        ]
+    );
 }

@@ -58,6 +58,9 @@ pub(crate) fn run(args: &SynthArgs) -> Result<()> {
     let (db, symmetry) = match &args.database {
         Some(path) => {
             let db = timings.time("load", || load_database(path))?;
+            for w in &db.warnings {
+                note!("texsynth: warning: {w}");
+            }
             let sym = symmetry(args, &db.mesh)?;
             (db, sym)
         }

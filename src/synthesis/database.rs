@@ -27,6 +27,9 @@ pub struct Database {
     /// Per-corner UVs (3 · #F) of the first subject that has UVs (corner or vertex UVs), for
     /// writing results back to an atlas image; `None` when no subject has UVs.
     pub uvs: Option<Vec<[f64; 2]>>,
+    /// What the subjects' textures may get wrong (e.g. one image for a mesh with several
+    /// texture pages), for the caller to show.
+    pub warnings: Vec<String>,
 }
 
 /// One manifest entry: a mesh file and an optional texture image.
@@ -74,8 +77,10 @@ pub fn load_database(path: &Path) -> Result<Database, SynthError> {
         check_connectivity(name, &s.mesh, first_name, &first.mesh)?;
     }
     let mut textures = Vec::with_capacity(subjects.len());
+    let mut warnings = Vec::new();
     for (name, s, image) in &subjects {
         textures.push(subject_texture(name, s, image.as_deref())?);
+        warnings.extend(pages_warning(name, s, image.is_some()));
     }
     let mesh = mean_shape(subjects.iter().map(|s| &s.1.mesh))?;
     let uvs = subjects
@@ -86,6 +91,20 @@ pub fn load_database(path: &Path) -> Result<Database, SynthError> {
         names: subjects.into_iter().map(|s| s.0).collect(),
         textures,
         uvs,
+        warnings,
+    })
+}
+
+/// The warning when subject `name` is textured by one image but its faces use several
+/// materials (texture pages, each with its own image in the unit square): the faces of the
+/// other pages sample the wrong image.
+fn pages_warning(name: &str, s: &LoadedMesh, has_image: bool) -> Option<String> {
+    let pages = s.attributes.face_materials.as_ref()?.names.len();
+    has_image.then(|| {
+        format!(
+            "subject {name}: its faces use {pages} materials (texture pages) but it has one \
+             image: every face samples that image"
+        )
     })
 }
 

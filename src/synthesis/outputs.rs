@@ -345,5 +345,6 @@ pub fn procedural_database(
         names,
         textures,
         uvs,
+        warnings: Vec::new(),
     }
 }
