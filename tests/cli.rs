@@ -1117,6 +1117,24 @@ fn a_full_disk_on_standard_output_is_an_error() {
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("cannot write to standard output"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
+    // clap's help printer ignored the failure and exited 0.
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full");
+    let out = Command::new(env!("CARGO_BIN_EXE_meshpatch"))
+        .arg("--help")
+        .stdout(full.expect("/dev/full opens again"))
+        .output()
+        .expect("the binary runs");
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("meshpatch: error: cannot write to standard output"),
+        "{err}"
+    );
+    // Usage errors keep clap's status 2, and --help on a terminal or pipe its 0.
+    assert_eq!(meshpatch(&["--bogus"]).status.code(), Some(2));
+    let help = meshpatch(&["segment", "--help"]);
+    assert_eq!(help.status.code(), Some(0));
+    assert!(text(&help.stdout).contains("--overlap"));
 }
 
 #[test]

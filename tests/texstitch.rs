@@ -819,3 +819,18 @@ fn json_vectors_and_matrices_of_the_wrong_length_say_what_they_need() {
     let e = fails_cleanly("c.json", &json_camera("a.png", 64, short_row, "[0, 0, 4]"));
     assert!(e.contains("R must be 3 rows of 3 numbers, got 2"), "{e}");
 }
+
+/// `-o` with the built-in scene was silently ignored (the scene writes nothing): an error now,
+/// before the work.
+#[test]
+fn the_built_in_scene_refuses_an_output_folder() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (code, e) = texstitch_in(dir.path(), &["-o", "out", "-M", "10"]);
+    assert_eq!(code, Some(1), "{e}");
+    assert!(
+        e.contains("texstitch: error: -o needs MESH and CAMERAS"),
+        "{e}"
+    );
+    assert!(!e.contains("built-in synthetic scene"), "{e}");
+    assert!(!dir.path().join("out").exists());
+}

@@ -38,6 +38,24 @@ pub fn print_out(text: &str) -> anyhow::Result<()> {
 #[error("cannot write to standard output: {0}")]
 pub struct StdoutError(io::Error);
 
+/// The parsed command line, or the exit status when clap answered itself (`--help`,
+/// `--version`, a usage error). clap's own exit ignores a failure to print the help; here a
+/// help that cannot be written (a full disk) is an error, exit 1, and a closed pipe is quiet.
+pub fn parse_args<T: clap::Parser>(tool: &str) -> Result<T, ExitCode> {
+    let e = match T::try_parse() {
+        Ok(args) => return Ok(args),
+        Err(e) => e,
+    };
+    let to_stdout = !e.use_stderr();
+    match e.print().and_then(|()| io::stdout().flush()) {
+        Err(io) if to_stdout && io.kind() != io::ErrorKind::BrokenPipe => {
+            note!("{tool}: error: cannot write to standard output: {io}");
+            Err(ExitCode::FAILURE)
+        }
+        _ => Err(ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2))),
+    }
+}
+
 /// The exit status of a command's `result`, printing its error on standard error as
 /// "`tool`: error: …". An error that is a closed standard output pipe (the reader, such as
 /// `head`, has what it wanted) exits quietly with success.

@@ -34,7 +34,10 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match common::console::parse_args::<Cli>("meshpatch") {
+        Ok(cli) => cli,
+        Err(code) => return code,
+    };
     let result = match cli.command {
         Command::Segment(args) => segment::run(args),
         Command::Info(args) => info::run(args),

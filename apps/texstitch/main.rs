@@ -16,15 +16,21 @@ mod render;
 mod stitch;
 
 use args::{Cli, Command};
-use clap::Parser;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match common::console::parse_args::<Cli>("texstitch") {
+        Ok(cli) => cli,
+        Err(code) => return code,
+    };
     let result = match cli.command {
         Some(Command::RenderViews(a)) => render::render_views(a),
         Some(Command::Evaluate(a)) => evaluate::evaluate(a),
         None => match (&cli.stitch.mesh, &cli.stitch.cameras) {
+            (None, None) if cli.stitch.output.is_some() => Err(anyhow::anyhow!(
+                "-o needs MESH and CAMERAS: the built-in scene prints its scores and writes \
+                 nothing (`texstitch render-views` makes views to stitch)"
+            )),
             (None, None) => stitch::builtin(&cli.stitch.common),
             (Some(_), Some(_)) => stitch::stitch_files(cli.stitch),
             _ => Err(anyhow::anyhow!(

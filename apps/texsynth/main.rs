@@ -16,11 +16,13 @@ mod database;
 mod synth;
 
 use args::{Cli, Command};
-use clap::Parser;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match common::console::parse_args::<Cli>("texsynth") {
+        Ok(cli) => cli,
+        Err(code) => return code,
+    };
     let result = match cli.command {
         Some(Command::MakeDatabase(args)) => database::make_database(&args),
         None => synth::run(&cli.synth),

@@ -30,6 +30,26 @@ pub fn face_tile(corner_uvs: &[[f64; 2]], face: usize) -> Option<u32> {
         .then(|| 1001 + i as u32 + 10 * j as u32)
 }
 
+/// Whether face `face`'s UV triangle (its bounding box) meets the unit square [0, 1]², so
+/// that an atlas of tile 1001 shows at least part of it; `false` for non-finite UVs.
+/// Cost: O(1).
+pub fn meets_unit_square(corner_uvs: &[[f64; 2]], face: usize) -> bool {
+    let Some(corners) = corner_uvs.get(3 * face..3 * face + 3) else {
+        return false;
+    };
+    if !corners.iter().flatten().all(|x| x.is_finite()) {
+        return false;
+    }
+    (0..2).all(|d| {
+        let lo = corners.iter().map(|uv| uv[d]).fold(f64::INFINITY, f64::min);
+        let hi = corners
+            .iter()
+            .map(|uv| uv[d])
+            .fold(f64::NEG_INFINITY, f64::max);
+        lo <= 1.0 && hi >= 0.0
+    })
+}
+
 /// The lower-left corner (u, v) of UDIM tile `tile` (1001–1100).
 pub fn tile_origin(tile: u32) -> [f64; 2] {
     let k = tile.saturating_sub(1001);
@@ -141,6 +161,10 @@ mod tests {
             ]
         );
         assert_eq!(face_tile(&uvs, 7), None);
+        let meets: Vec<bool> = (0..8).map(|f| meets_unit_square(&uvs, f)).collect();
+        assert_eq!(meets, [true, false, false, true, false, false, true, false]);
+        let nan = [[f64::NAN, 0.5], [0.5, 0.5], [0.5, 0.6]];
+        assert!(!meets_unit_square(&nan, 0));
         assert_eq!(tile_origin(1001), [0.0, 0.0]);
         assert_eq!(tile_origin(1024), [3.0, 2.0]);
     }

@@ -12,14 +12,16 @@
 //! - **UDIM tiles** ([`crate::mesh::udim`]): UVs in other unit squares get one image per tile,
 //!   `texture_atlas.1002.png` … (per material and tile with pages: `texture_atlas.m0.1002.png`),
 //!   and one material per tile (`tile1002`, or `NAME_1002`), read with the usual repeat wrap.
-//!   Faces in no tile get the material `untextured`.
+//!
+//! Faces no image shows (in no tile, or, with the unit square only, all their UVs outside it)
+//! get the material `untextured`, which has no texture.
 
 use super::atlas::{bake_atlas_pages, AtlasPage};
 use super::error::TextureError;
 use super::outputs::{png_bytes, OutputFile};
 use super::views::ViewImage;
 use crate::mesh::io::{encode_obj_with_materials, ObjMaterials};
-use crate::mesh::udim::{face_tile, tile_faces_by_class, tile_origin};
+use crate::mesh::udim::{face_tile, meets_unit_square, tile_faces_by_class, tile_origin};
 use crate::mesh::{Attributes, FaceMaterials};
 use crate::TriMesh;
 use rayon::prelude::*;
@@ -214,9 +216,13 @@ impl Layout {
         let mut names = Names::default();
         let mut pages = Vec::new();
         if !tiled {
+            // Faces that the unit square's atlas shows at least in part; the others (all
+            // their UVs outside it) are left to `untextured`.
             let mut by_material = vec![Vec::new(); materials.map_or(1, |m| m.names.len())];
             for (f, &k) in class.iter().enumerate() {
-                by_material[k as usize].push(f);
+                if meets_unit_square(uvs, f) {
+                    by_material[k as usize].push(f);
+                }
             }
             for (k, faces) in by_material.into_iter().enumerate() {
                 if faces.is_empty() {
@@ -550,6 +556,40 @@ mod tests {
                 "no texture.obj or atlas written: the mesh needs {n} atlas images (materials × \
                  UDIM tiles), more than 1000 (texture.ply holds the colours)"
             )]
+        );
+    }
+
+    /// Faces whose UVs all lie outside the unit square (here at u < 0, in no UDIM tile) used
+    /// to point at a black atlas; they now get `untextured`, and an atlas no face uses is not
+    /// written.
+    #[test]
+    fn faces_outside_every_tile_are_untextured() {
+        let (mesh, mut uvs) = two_tile_square();
+        uvs[3..9].iter_mut().for_each(|uv| uv[0] -= 3.0);
+        let colors = [[0.25, 0.5, 0.75]; 4];
+        let files = textured_files(&mesh, &uvs, None, &colors, AtlasFormat::Png)
+            .expect("encodes")
+            .files;
+        assert_eq!(
+            names(&files),
+            ["texture_atlas.png", "texture.obj", "texture.mtl"]
+        );
+        let obj = text(&files, "texture.obj");
+        let uses: Vec<&str> = obj.lines().filter(|l| l.starts_with("usemtl")).collect();
+        assert_eq!(uses, ["usemtl stitched", "usemtl untextured"]);
+        uvs[0..3].iter_mut().for_each(|uv| uv[1] = -uv[1] - 1e300);
+        let t = textured_files(&mesh, &uvs, None, &colors, AtlasFormat::Png).expect("encodes");
+        assert_eq!(names(&t.files), ["texture.obj", "texture.mtl"]);
+        let mtl = text(&t.files, "texture.mtl");
+        assert_eq!(
+            mtl,
+            "# written by texstitch\nnewmtl untextured\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\n"
+        );
+        assert_eq!(t.warnings.len(), 1);
+        assert!(
+            t.warnings[0].starts_with("3 of 3 faces"),
+            "{:?}",
+            t.warnings
         );
     }
 }

@@ -466,15 +466,23 @@ impl<'p> ObjReader<'p> {
     }
 }
 
-/// `name` as lossy UTF-8 with control characters escaped (`\u{1b}`), whole (unlike
-/// [`show`], which cuts long tokens).
-fn printable_name(name: &[u8]) -> String {
+/// `name` as printable text, whole (unlike [`show`], which cuts long tokens), and distinct
+/// names stay distinct: control and white-space characters become `\u{1b}`, `\u{a0}`, bytes
+/// that are not UTF-8 `\xff`, and a backslash `\\`.
+pub(crate) fn printable_name(name: &[u8]) -> String {
     let mut out = String::with_capacity(name.len());
-    for c in String::from_utf8_lossy(name).chars() {
-        if c.is_control() {
-            out.extend(c.escape_default());
-        } else {
-            out.push(c);
+    for chunk in name.utf8_chunks() {
+        for c in chunk.valid().chars() {
+            if c == '\\' {
+                out.push_str("\\\\");
+            } else if c.is_control() || c.is_whitespace() {
+                out.extend(c.escape_unicode());
+            } else {
+                out.push(c);
+            }
+        }
+        for b in chunk.invalid() {
+            let _ = write!(out, "\\x{b:02x}");
         }
     }
     out
@@ -533,7 +541,7 @@ pub fn encode_obj_with_materials(
     if let Some(n) = names.chain([m.library]).find(|n| bad_name(n)) {
         return Err(MeshError::Invalid(format!(
             "material or library name '{}' is empty or holds white space",
-            show(n.as_bytes())
+            printable_name(n.as_bytes())
         )));
     }
     encode(mesh, attrs, Some(materials))
@@ -658,7 +666,7 @@ mod tests {
         assert!(err(with(&[0], &names, "m.mtl")).contains("1 face materials for 2 faces"));
         assert!(err(with(&[0, 2], &names, "m.mtl")).contains("face 1 has material 2 of 2"));
         let spaced = ["a b".to_string()];
-        assert!(err(with(&[0, 0], &spaced, "m.mtl")).contains("'a b' is empty or holds"));
+        assert!(err(with(&[0, 0], &spaced, "m.mtl")).contains("'a\\u{20}b' is empty or holds"));
         assert!(err(with(&[0, 0], &names, "")).contains("'' is empty or holds white space"));
     }
 
@@ -671,6 +679,21 @@ mod tests {
         .expect("valid");
         let fm = m.attributes.face_materials.expect("several materials");
         assert_eq!(fm.names, ["default", "page_1", "page\\u{1b}_2"]);
+        // Names that lossy UTF-8 or escaping would merge stay apart.
+        let odd = parse_obj(
+            b"v 0 0 0\nv 1 0 0\nv 1 1 0\nusemtl a\xff\nf 1 2 3\nusemtl a\xfe\nf 1 2 3\n\
+             usemtl b\x1b\nf 1 2 3\nusemtl b\\u{1b}\nf 1 2 3\nusemtl c\xc2\xa0d\nf 1 2 3\n",
+            Path::new("odd.obj"),
+        );
+        let odd = odd
+            .expect("valid")
+            .attributes
+            .face_materials
+            .expect("several");
+        assert_eq!(
+            odd.names,
+            ["a\\xff", "a\\xfe", "b\\u{1b}", "b\\\\u{1b}", "c\\u{a0}d"]
+        );
         assert_eq!(fm.of_face, [0, 1, 1, 2, 1]);
         // One material (or none) is no information.
         let one = parse("v 0 0 0\nv 1 0 0\nv 1 1 0\nusemtl a\nf 1 2 3\nusemtl b\n").expect("ok");
