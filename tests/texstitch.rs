@@ -689,16 +689,24 @@ fn non_finite_exr_pixels_are_ignored_with_a_warning() {
     }
 }
 
+/// Stitches the planar-UV sphere of [`planar_uv_sphere`] (UVs centred at u = `u0`) into
+/// `out` of a new folder, asserting success; returns the folder and stderr.
+fn stitch_planar_sphere(u0: f64) -> (tempfile::TempDir, String) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    fixture(dir.path());
+    planar_uv_sphere(dir.path(), u0);
+    let args = ["mesh.obj", "c.json", "-o", "out", "-M", "10"];
+    let (code, e) = texstitch_in(dir.path(), &args);
+    assert_eq!(code, Some(0), "{e}");
+    (dir, e)
+}
+
 /// UVs in UDIM tile 1002 (u in [1, 2)) left the atlas black without a word: they now get
 /// their own atlas, `texture_atlas.1002.png`, named by the MTL, and no warning.
 #[test]
 fn uvs_in_another_udim_tile_get_their_own_atlas() {
-    let dir = tempfile::tempdir().expect("temp dir");
+    let (dir, e) = stitch_planar_sphere(1.5);
     let d = dir.path();
-    fixture(d);
-    planar_uv_sphere(d, 1.5);
-    let (code, e) = texstitch_in(d, &["mesh.obj", "c.json", "-o", "out", "-M", "10"]);
-    assert_eq!(code, Some(0), "{e}");
     assert!(!e.contains("warning"), "{e}");
     let out = d.join("out");
     assert!(!out.join("texture_atlas.png").exists());
@@ -784,12 +792,8 @@ fn each_texture_page_gets_its_own_atlas() {
 /// Faces whose UVs straddle two tiles are in no atlas: the run says how many.
 #[test]
 fn faces_across_udim_tiles_give_a_warning() {
-    let dir = tempfile::tempdir().expect("temp dir");
+    let (dir, e) = stitch_planar_sphere(1.0);
     let d = dir.path();
-    fixture(d);
-    planar_uv_sphere(d, 1.0);
-    let (code, e) = texstitch_in(d, &["mesh.obj", "c.json", "-o", "out", "-M", "10"]);
-    assert_eq!(code, Some(0), "{e}");
     let warning = e
         .lines()
         .find(|l| l.contains("UDIM"))

@@ -2,12 +2,11 @@
 //! mesh has UVs): every face's UV triangle is filled with the barycentric interpolation of its
 //! vertex colours, then a gutter of a few pixels is grown around the charts (dilation) so that
 //! bilinear filtering and mipmapping do not pull in the background at chart borders. UVs that
-//! spread over several unit squares get one image per UDIM tile ([`bake_atlas_tiles`],
-//! [`crate::mesh::udim`]).
+//! spread over several unit squares, or texture pages, get one image each
+//! ([`bake_atlas_pages`], with the pages of [`super::textured`]).
 
 use super::views::ViewImage;
 use crate::error::MeshError;
-use crate::mesh::udim::{tile_faces, tile_origin};
 use crate::TriMesh;
 use rayon::prelude::*;
 
@@ -23,44 +22,15 @@ pub fn bake_atlas(
     size: u32,
     gutter: u32,
 ) -> Result<(ViewImage, usize), MeshError> {
-    check_inputs(mesh, corner_uvs, colors, size)?;
     let faces: Vec<usize> = (0..mesh.n_faces()).collect();
-    let bake = Bake {
-        mesh,
-        corner_uvs,
-        colors,
-        size,
-        gutter,
+    let page = AtlasPage {
+        faces: &faces,
+        origin: [0.0, 0.0],
     };
-    Ok(bake.faces(&faces, [0.0, 0.0]))
-}
-
-/// One atlas per UDIM tile the faces of `mesh` use ([`crate::mesh::udim::tile_faces`]), as
-/// (tile number, image, covered pixels) in increasing tile order, each baked as by
-/// [`bake_atlas`] with UVs relative to the tile's corner; faces of no tile are left out, and
-/// a tile's largest component is drawn last. Errors: as [`bake_atlas`]. Cost: that of
-/// [`bake_atlas`] per tile, tiles in parallel.
-pub fn bake_atlas_tiles(
-    mesh: &TriMesh,
-    corner_uvs: &[[f64; 2]],
-    colors: &[[f32; 3]],
-    size: u32,
-    gutter: u32,
-) -> Result<Vec<(u32, ViewImage, usize)>, MeshError> {
-    let tiles = tile_faces(mesh, corner_uvs);
-    let pages: Vec<AtlasPage> = tiles
-        .iter()
-        .map(|t| AtlasPage {
-            faces: &t.faces,
-            origin: tile_origin(t.tile),
-        })
-        .collect();
-    let baked = bake_atlas_pages(mesh, corner_uvs, colors, size, gutter, &pages)?;
-    Ok(tiles
-        .iter()
-        .zip(baked)
-        .map(|(t, (img, covered))| (t.tile, img, covered))
-        .collect())
+    let mut baked = bake_atlas_pages(mesh, corner_uvs, colors, size, gutter, &[page])?;
+    baked
+        .pop()
+        .ok_or_else(|| MeshError::Invalid("no atlas page baked".into()))
 }
 
 /// The faces of one atlas image and where its unit square lies in UV space.
@@ -68,7 +38,7 @@ pub fn bake_atlas_tiles(
 pub struct AtlasPage<'a> {
     /// Faces drawn, in order (later ones on top).
     pub faces: &'a [usize],
-    /// UV of the image's lower-left corner (a UDIM tile's, [`tile_origin`]).
+    /// UV of the image's lower-left corner (a UDIM tile's, [`crate::mesh::udim::tile_origin`]).
     pub origin: [f64; 2],
 }
 
@@ -239,6 +209,7 @@ fn dilate(s: usize, pixels: &mut [[f32; 3]], filled: &mut [bool]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mesh::udim::{tile_faces, tile_origin};
 
     #[test]
     fn bakes_a_constant_triangle_and_grows_a_gutter() {
@@ -275,14 +246,27 @@ mod tests {
         ]
         .concat();
         let colors = [[0.2, 0.4, 0.6]; 4];
-        let tiles = bake_atlas_tiles(&mesh, &uvs, &colors, 8, 0).expect("valid input");
-        let numbers: Vec<u32> = tiles.iter().map(|t| t.0).collect();
+        let tiles = tile_faces(&mesh, &uvs);
+        let numbers: Vec<u32> = tiles.iter().map(|t| t.tile).collect();
         assert_eq!(numbers, [1001, 1012]);
+        let pages: Vec<AtlasPage> = tiles
+            .iter()
+            .map(|t| AtlasPage {
+                faces: &t.faces,
+                origin: tile_origin(t.tile),
+            })
+            .collect();
+        let baked = bake_atlas_pages(&mesh, &uvs, &colors, 8, 0, &pages).expect("valid input");
         let (single, _) = bake_atlas(&mesh, &uvs[..3].repeat(3), &colors, 8, 0).expect("valid");
-        for (_, img, covered) in &tiles {
+        for (img, covered) in &baked {
             assert_eq!(*covered, 10);
             assert_eq!(img.pixels, single.pixels);
         }
-        assert!(bake_atlas_tiles(&mesh, &uvs[..6], &colors, 8, 0).is_err());
+        assert!(bake_atlas_pages(&mesh, &uvs[..6], &colors, 8, 0, &pages).is_err());
+        let beyond = [AtlasPage {
+            faces: &[3],
+            origin: [0.0, 0.0],
+        }];
+        assert!(bake_atlas_pages(&mesh, &uvs, &colors, 8, 0, &beyond).is_err());
     }
 }
