@@ -838,3 +838,259 @@ fn the_built_in_scene_refuses_an_output_folder() {
     assert!(!e.contains("built-in synthetic scene"), "{e}");
     assert!(!dir.path().join("out").exists());
 }
+
+/// The quaternion (w, x, y, z) of rotation `r` (Shepperd's method), as COLMAP writes it.
+fn quaternion(r: &[[f64; 3]; 3]) -> [f64; 4] {
+    let t = r[0][0] + r[1][1] + r[2][2];
+    let q = if t > 0.0 {
+        let s = 2.0 * (t + 1.0).sqrt();
+        [
+            s / 4.0,
+            (r[2][1] - r[1][2]) / s,
+            (r[0][2] - r[2][0]) / s,
+            (r[1][0] - r[0][1]) / s,
+        ]
+    } else if r[0][0] > r[1][1] && r[0][0] > r[2][2] {
+        let s = 2.0 * (1.0 + r[0][0] - r[1][1] - r[2][2]).sqrt();
+        [
+            (r[2][1] - r[1][2]) / s,
+            s / 4.0,
+            (r[0][1] + r[1][0]) / s,
+            (r[0][2] + r[2][0]) / s,
+        ]
+    } else if r[1][1] > r[2][2] {
+        let s = 2.0 * (1.0 + r[1][1] - r[0][0] - r[2][2]).sqrt();
+        [
+            (r[0][2] - r[2][0]) / s,
+            (r[0][1] + r[1][0]) / s,
+            s / 4.0,
+            (r[1][2] + r[2][1]) / s,
+        ]
+    } else {
+        let s = 2.0 * (1.0 + r[2][2] - r[0][0] - r[1][1]).sqrt();
+        [
+            (r[1][0] - r[0][1]) / s,
+            (r[0][2] + r[2][0]) / s,
+            (r[1][2] + r[2][1]) / s,
+            s / 4.0,
+        ]
+    };
+    // A scale COLMAP would not write, to check that the reader normalises.
+    q.map(|x| 2.0 * x)
+}
+
+/// A COLMAP sparse model (text and binary) of the views in `views`, one PINHOLE camera
+/// each, in `dir/sparse` (text) and `dir/sparse_bin` (binary), images in `dir/images`.
+fn write_colmap(dir: &Path, views: &[meshpatch::texture::ViewSpec]) {
+    use std::fmt::Write as _;
+    for sub in ["sparse", "sparse_bin", "images"] {
+        std::fs::create_dir_all(dir.join(sub)).expect("folder");
+    }
+    let mut cameras = String::from("# Camera list with one line of data per camera:\n");
+    let mut images = String::from("# Image list with two lines of data per image:\n");
+    let mut cameras_bin = (views.len() as u64).to_le_bytes().to_vec();
+    let mut images_bin = (views.len() as u64).to_le_bytes().to_vec();
+    for (k, v) in views.iter().enumerate() {
+        let c = &v.camera;
+        let id = k as u32 + 1;
+        // COLMAP's first pixel centre is at (0.5, 0.5).
+        let params = [c.fx, c.fy, c.cx + 0.5, c.cy + 0.5];
+        writeln!(
+            cameras,
+            "{id} PINHOLE {} {} {} {} {} {}",
+            c.width, c.height, params[0], params[1], params[2], params[3]
+        )
+        .unwrap();
+        let q = quaternion(&c.rotation);
+        let t = c.translation;
+        // Image ids in reverse order of the file: views come back in id order.
+        let image_id = (views.len() - k) as u32;
+        writeln!(
+            images,
+            "{image_id} {} {} {} {} {} {} {} {id} {}",
+            q[0], q[1], q[2], q[3], t[0], t[1], t[2], v.name
+        )
+        .unwrap();
+        writeln!(
+            images,
+            "{}",
+            if k % 2 == 0 {
+                ""
+            } else {
+                "10.5 20.5 -1 11.5 21.5 3"
+            }
+        )
+        .unwrap();
+        cameras_bin.extend(id.to_le_bytes());
+        cameras_bin.extend(1i32.to_le_bytes());
+        cameras_bin.extend(u64::from(c.width).to_le_bytes());
+        cameras_bin.extend(u64::from(c.height).to_le_bytes());
+        params
+            .iter()
+            .for_each(|p| cameras_bin.extend(p.to_le_bytes()));
+        images_bin.extend(image_id.to_le_bytes());
+        q.iter()
+            .chain(&t)
+            .for_each(|x| images_bin.extend(x.to_le_bytes()));
+        images_bin.extend(id.to_le_bytes());
+        images_bin.extend(v.name.as_bytes());
+        images_bin.push(0);
+        images_bin.extend(1u64.to_le_bytes());
+        images_bin.extend(10.5f64.to_le_bytes());
+        images_bin.extend(20.5f64.to_le_bytes());
+        images_bin.extend((-1i64).to_le_bytes());
+        std::fs::copy(&v.image_path, dir.join("images").join(&v.name)).expect("copies");
+    }
+    std::fs::write(dir.join("sparse/cameras.txt"), cameras).unwrap();
+    std::fs::write(dir.join("sparse/images.txt"), images).unwrap();
+    std::fs::write(dir.join("sparse_bin/cameras.bin"), cameras_bin).unwrap();
+    std::fs::write(dir.join("sparse_bin/images.bin"), images_bin).unwrap();
+}
+
+/// A COLMAP model (text or binary) gives the same views as the JSON list it was made from:
+/// the quaternions become the rotations, the principal point moves by half a pixel, images
+/// are found in `../images`, and views come in image-id order.
+#[test]
+fn colmap_models_read_as_the_views_they_describe() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let scene = synthetic_scene(
+        meshpatch::shapes::creature(1).mesh,
+        &SurfaceTexture::Procedural,
+        5,
+        48,
+        40,
+        2,
+    )
+    .expect("renders");
+    let views_dir = d.join("views");
+    std::fs::create_dir_all(&views_dir).unwrap();
+    for (name, bytes) in meshpatch::texture::outputs::scene_view_files(&scene, &views_dir).unwrap()
+    {
+        std::fs::write(views_dir.join(name), bytes).unwrap();
+    }
+    let json = read_views(&views_dir.join("cameras.json")).expect("JSON reads");
+    write_colmap(d, &json);
+    // And texstitch stitches from it.
+    write_ply(&d.join("mesh.ply"), &scene.mesh, &Attributes::default()).expect("writes");
+    let (code, e) = texstitch_in(d, &["mesh.ply", "sparse_bin", "-o", "out", "-M", "10"]);
+    assert_eq!(code, Some(0), "{e}");
+    assert!(d.join("out/texture.ply").is_file());
+    for model in ["sparse", "sparse_bin"] {
+        let views = read_views(&d.join(model)).unwrap_or_else(|e| panic!("{model}: {e}"));
+        assert_eq!(views.len(), json.len(), "{model}");
+        for (v, j) in views.iter().zip(json.iter().rev()) {
+            assert_eq!(v.name, j.name, "{model}");
+            assert_eq!(v.image_path, d.join("images").join(&j.name), "{model}");
+            let (a, b) = (&v.camera, &j.camera);
+            assert_eq!((a.width, a.height), (b.width, b.height));
+            let close = |x: f64, y: f64| (x - y).abs() <= 1e-12 * (1.0 + y.abs());
+            assert!(
+                close(a.fx, b.fx) && close(a.fy, b.fy),
+                "{model}: {a:?} vs {b:?}"
+            );
+            assert!(
+                close(a.cx, b.cx) && close(a.cy, b.cy),
+                "{model}: {a:?} vs {b:?}"
+            );
+            for r in 0..3 {
+                assert!(close(a.translation[r], b.translation[r]), "{model}");
+                for c in 0..3 {
+                    let (x, y) = (a.rotation[r][c], b.rotation[r][c]);
+                    assert!((x - y).abs() < 1e-12, "{model}: R{r}{c} {x} vs {y}");
+                }
+            }
+        }
+    }
+}
+
+/// COLMAP inputs that texturing cannot use are refused with the file, line or record and
+/// what to do.
+#[test]
+fn colmap_models_with_distortion_or_missing_parts_are_refused() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let sparse = d.join("sparse");
+    std::fs::create_dir_all(&sparse).unwrap();
+    let image_line = "1 1 0 0 0 0 0 4 1 a.png\n\n";
+    let cases = [
+        (
+            "1 SIMPLE_RADIAL 64 64 50 32 32 0.1\n",
+            "cameras.txt:1: camera 1: SIMPLE_RADIAL with distortion (0.1) is not supported; undistort",
+        ),
+        (
+            "1 OPENCV_FISHEYE 64 64 50 50 32 32 0 0 0 0\n",
+            "camera 1: model OPENCV_FISHEYE is not a pinhole camera",
+        ),
+        (
+            "1 PINHOLE 64 64 50 50 32\n",
+            "PINHOLE has 4 parameters, got 3",
+        ),
+        ("1 BROWN 64 64 50\n", "unknown camera model 'BROWN'"),
+        (
+            "1 PINHOLE 64 x 50 50 32 32\n",
+            "HEIGHT: 'x' is not a valid value",
+        ),
+    ];
+    for (cameras, want) in cases {
+        std::fs::write(sparse.join("cameras.txt"), cameras).unwrap();
+        std::fs::write(sparse.join("images.txt"), image_line).unwrap();
+        let e = read_views(&sparse).expect_err("refused").to_string();
+        assert!(e.contains(want), "{e}");
+        assert!(e.contains("cameras.txt"), "{e}");
+    }
+    std::fs::write(sparse.join("cameras.txt"), "1 PINHOLE 64 64 50 50 32 32\n").unwrap();
+    let e = read_views(&sparse).expect_err("no image").to_string();
+    assert!(
+        e.contains("the image a.png of the first view is in none of"),
+        "{e}"
+    );
+    std::fs::write(sparse.join("a.png"), fixture_png_bytes()).unwrap();
+    std::fs::write(sparse.join("images.txt"), "1 1 0 0 0 0 0 4 2 a.png\n\n").unwrap();
+    let e = read_views(&sparse).expect_err("no camera 2").to_string();
+    assert!(
+        e.contains("uses camera 2, which cameras.* does not define"),
+        "{e}"
+    );
+    std::fs::write(sparse.join("images.txt"), "1 0 0 0 0 0 0 4 1 a.png\n").unwrap();
+    let e = read_views(&sparse)
+        .expect_err("zero quaternion")
+        .to_string();
+    assert!(
+        e.contains("images.txt") && e.contains("is not a rotation"),
+        "{e}"
+    );
+    std::fs::write(sparse.join("images.txt"), image_line).unwrap();
+    let e = read_views(&sparse).expect_err("size").to_string();
+    assert!(e.contains("the image is 8x6, its camera 1 is 64x64"), "{e}");
+    // Binary: a count that does not fit, a truncated record.
+    std::fs::remove_file(sparse.join("cameras.txt")).unwrap();
+    std::fs::remove_file(sparse.join("images.txt")).unwrap();
+    std::fs::write(sparse.join("cameras.bin"), u64::MAX.to_le_bytes()).unwrap();
+    std::fs::write(sparse.join("images.bin"), 0u64.to_le_bytes()).unwrap();
+    let e = read_views(&sparse).expect_err("huge count").to_string();
+    assert!(
+        e.contains("cameras.bin: the camera count:") && e.contains("do not fit"),
+        "{e}"
+    );
+    let mut cut = 1u64.to_le_bytes().to_vec();
+    cut.extend(1i32.to_le_bytes());
+    cut.extend(1i32.to_le_bytes());
+    cut.extend(8u64.to_le_bytes());
+    cut.extend(6u64.to_le_bytes());
+    cut.extend(50f64.to_le_bytes()); // PINHOLE needs 4 parameters
+    std::fs::write(sparse.join("cameras.bin"), &cut).unwrap();
+    let e = read_views(&sparse).expect_err("truncated").to_string();
+    assert!(
+        e.contains("cameras.bin: truncated in camera record 0 (byte 40 of 40)"),
+        "{e}"
+    );
+}
+
+fn fixture_png_bytes() -> Vec<u8> {
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    image::RgbImage::new(8, 6)
+        .write_to(&mut bytes, image::ImageFormat::Png)
+        .unwrap();
+    bytes.into_inner()
+}

@@ -16,11 +16,14 @@
 //!   moving MVE's pixel-corner origin (mvs-texturing subtracts ½ after projecting) to our pixel
 //!   centres. Non-zero distortion `d0, d1` is an error: mvs-texturing undistorts such images
 //!   first, we do not, so give undistorted images with zero coefficients.
+//! - COLMAP (a sparse model folder with `cameras.txt`/`images.txt` or the `.bin` pair):
+//!   [`super::colmap`].
 //! - JSON (`*.json`): a list of objects
 //!   `{"name": "v0", "image": "v0.png", "width": 640, "height": 480,
 //!     "K": [[fx, s, cx], [0, fy, cy], [0, 0, 1]], "R": [[..], [..], [..]], "t": [tx, ty, tz]}`,
 //!   image paths relative to the JSON file; `width`/`height` must match the image.
 
+use super::colmap::{images_file, is_colmap_model, read_colmap};
 use super::error::TextureError;
 use crate::render::Camera;
 use serde::{Deserialize, Serialize};
@@ -94,8 +97,8 @@ fn three<T: Copy, E: serde::de::Error>(v: &[T], what: &str) -> Result<[T; 3], E>
     <[T; 3]>::try_from(v).map_err(|_| E::custom(format!("{what}, got {}", v.len())))
 }
 
-/// Reads the views described by `path`: a folder of images with `.cam` files, a `*.json`
-/// list, or else a Middlebury `*_par.txt`. Checks every camera ([`check_camera`]), that
+/// Reads the views described by `path`: a COLMAP model folder, a folder of images with `.cam`
+/// files, a `*.json` list, or else a Middlebury `*_par.txt`. Checks every camera ([`check_camera`]), that
 /// each image exists and that no two views share a name. Errors: [`TextureError`] naming the file and line, or the view and
 /// field. Cost: O(views) plus reading each image header.
 pub fn read_views(path: &Path) -> Result<Vec<ViewSpec>, TextureError> {
@@ -108,7 +111,9 @@ pub fn in_camera_file(path: &Path, e: TextureError) -> TextureError {
     let TextureError::View { view, .. } = &e else {
         return e;
     };
-    let file = if path.is_dir() {
+    let file = if path.is_dir() && is_colmap_model(path) {
+        images_file(path)
+    } else if path.is_dir() {
         path.join(Path::new(view).with_extension("cam"))
     } else {
         path.to_path_buf()
@@ -121,7 +126,9 @@ pub fn in_camera_file(path: &Path, e: TextureError) -> TextureError {
 
 /// [`read_views`] without the camera file in view errors.
 fn read_checked_views(path: &Path) -> Result<Vec<ViewSpec>, TextureError> {
-    let views = if path.is_dir() {
+    let views = if path.is_dir() && is_colmap_model(path) {
+        read_colmap(path)?
+    } else if path.is_dir() {
         read_cam_folder(path)?
     } else if path
         .extension()

@@ -15,6 +15,7 @@
 
 pub mod atlas;
 pub mod cameras;
+pub mod colmap;
 pub mod consistency;
 pub mod error;
 pub mod exposure;

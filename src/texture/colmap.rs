@@ -1,0 +1,482 @@
+//! Calibrated views from a COLMAP sparse model (paper §6.1's input, as photogrammetry
+//! pipelines produce it): a folder with `cameras.txt` and `images.txt`, or `cameras.bin` and
+//! `images.bin` (COLMAP's default output), read into [`ViewSpec`]s.
+//!
+//! - Cameras: `CAMERA_ID MODEL WIDTH HEIGHT PARAMS…`. `SIMPLE_PINHOLE` (f, cx, cy) and
+//!   `PINHOLE` (fx, fy, cx, cy) are read as they are; `SIMPLE_RADIAL`, `RADIAL`, `OPENCV` and
+//!   `FULL_OPENCV` only with every distortion coefficient 0. Other models, and distortion, are
+//!   errors: texturing needs undistorted images, which `colmap image_undistorter` writes with
+//!   `PINHOLE` cameras (its `dense/sparse` folder, images in `dense/images`). COLMAP puts the
+//!   centre of the first pixel at (0.5, 0.5); ours is at (0, 0), so cx and cy lose ½.
+//! - Images: `IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME`, then a line of 2D points (maybe
+//!   empty), for every registered image. The quaternion (normalised here) and t give the
+//!   world-to-camera transform x_cam = R X + t, the convention of [`Camera`] (x right, y down,
+//!   z forward). Views are named NAME and listed by image id.
+//! - Image files: NAME is relative to the folder the reconstruction read images from. Looked
+//!   up in `MODEL/../images` (an undistorted workspace, `dense/sparse` beside `dense/images`),
+//!   `MODEL/../../images` (`sparse/0` inside a project), `MODEL/images` and `MODEL` itself, in
+//!   that order: the first folder that holds the first view's image serves every view.
+//!
+//! Binary files follow COLMAP's `WriteCamerasBinary` / `WriteImagesBinary` (little-endian
+//! counts as u64, ids as u32, numbers as f64, names NUL-terminated).
+
+use super::cameras::ViewSpec;
+use super::error::TextureError;
+use crate::render::Camera;
+use std::path::{Path, PathBuf};
+
+/// Whether `dir` holds a COLMAP model (`cameras.txt` and `images.txt`, or the `.bin` pair).
+pub fn is_colmap_model(dir: &Path) -> bool {
+    let both = |ext: &str| {
+        dir.join(format!("cameras.{ext}")).is_file() && dir.join(format!("images.{ext}")).is_file()
+    };
+    both("txt") || both("bin")
+}
+
+/// The file of `dir`'s model that describes the images (`images.txt` or `images.bin`), for
+/// error messages about a view.
+pub fn images_file(dir: &Path) -> PathBuf {
+    let txt = dir.join("images.txt");
+    if txt.is_file() {
+        txt
+    } else {
+        dir.join("images.bin")
+    }
+}
+
+/// Reads the views of the COLMAP model in `dir` (module doc): text files when present, else
+/// binary. Errors: [`TextureError::Parse`] naming the file and line (text) or record
+/// (binary), a camera model that is not a pinhole or has distortion, an image whose size is
+/// not its camera's, an image that is in none of the folders searched. Cost: O(file size)
+/// plus reading each image header.
+pub fn read_colmap(dir: &Path) -> Result<Vec<ViewSpec>, TextureError> {
+    let (cameras, images) = if dir.join("cameras.txt").is_file() {
+        let cameras =
+            parse_cameras_text(&dir.join("cameras.txt"), &read_text(dir, "cameras.txt")?)?;
+        let images = parse_images_text(&dir.join("images.txt"), &read_text(dir, "images.txt")?)?;
+        (cameras, images)
+    } else {
+        let cameras =
+            parse_cameras_binary(&dir.join("cameras.bin"), &read_bytes(dir, "cameras.bin")?)?;
+        let images = parse_images_binary(&dir.join("images.bin"), &read_bytes(dir, "images.bin")?)?;
+        (cameras, images)
+    };
+    let mut images = images;
+    images.sort_by_key(|i| i.id);
+    let Some(first) = images.first() else {
+        return Ok(Vec::new());
+    };
+    let folder = image_folder(dir, &first.name)?;
+    images
+        .iter()
+        .map(|image| view(image, &cameras, &folder, &images_file(dir)))
+        .collect()
+}
+
+/// One camera of `cameras.*`: id, size and the pinhole intrinsics (COLMAP pixel origin).
+#[derive(Debug, Clone, PartialEq)]
+struct PinholeCamera {
+    id: u32,
+    width: u32,
+    height: u32,
+    fx: f64,
+    fy: f64,
+    cx: f64,
+    cy: f64,
+}
+
+/// One registered image of `images.*`.
+#[derive(Debug, Clone, PartialEq)]
+struct RegisteredImage {
+    id: u32,
+    /// (qw, qx, qy, qz).
+    quaternion: [f64; 4],
+    translation: [f64; 3],
+    camera: u32,
+    name: String,
+}
+
+/// COLMAP's camera models: (id, name, number of parameters, index of the first distortion
+/// parameter or `None` for models that are not a pinhole even without distortion).
+const MODELS: [(i32, &str, usize, Option<usize>); 11] = [
+    (0, "SIMPLE_PINHOLE", 3, Some(3)),
+    (1, "PINHOLE", 4, Some(4)),
+    (2, "SIMPLE_RADIAL", 4, Some(3)),
+    (3, "RADIAL", 5, Some(3)),
+    (4, "OPENCV", 8, Some(4)),
+    (5, "OPENCV_FISHEYE", 8, None),
+    (6, "FULL_OPENCV", 12, Some(4)),
+    (7, "FOV", 5, None),
+    (8, "SIMPLE_RADIAL_FISHEYE", 4, None),
+    (9, "RADIAL_FISHEYE", 5, None),
+    (10, "THIN_PRISM_FISHEYE", 12, None),
+];
+
+/// The pinhole camera of model `model` (an entry of [`MODELS`]) with `params`, or what is
+/// wrong with it.
+fn pinhole(
+    id: u32,
+    model: (i32, &str, usize, Option<usize>),
+    size: (u32, u32),
+    params: &[f64],
+) -> Result<PinholeCamera, String> {
+    let (_, name, n, distortion) = model;
+    if params.len() != n {
+        return Err(format!("{name} has {n} parameters, got {}", params.len()));
+    }
+    let Some(first_distortion) = distortion else {
+        return Err(format!(
+            "camera {id}: model {name} is not a pinhole camera; undistort the images first \
+             (colmap image_undistorter writes PINHOLE cameras)"
+        ));
+    };
+    if let Some(k) = params[first_distortion..].iter().find(|&&k| k != 0.0) {
+        return Err(format!(
+            "camera {id}: {name} with distortion ({k}) is not supported; undistort the images \
+             first (colmap image_undistorter writes PINHOLE cameras)"
+        ));
+    }
+    let (fx, fy, c) = match first_distortion {
+        3 => (params[0], params[0], 1),
+        _ => (params[0], params[1], 2),
+    };
+    Ok(PinholeCamera {
+        id,
+        width: size.0,
+        height: size.1,
+        fx,
+        fy,
+        cx: params[c],
+        cy: params[c + 1],
+    })
+}
+
+fn model_by_name(name: &str) -> Option<(i32, &'static str, usize, Option<usize>)> {
+    MODELS.iter().copied().find(|m| m.1 == name)
+}
+
+fn model_by_id(id: i32) -> Option<(i32, &'static str, usize, Option<usize>)> {
+    MODELS.iter().copied().find(|m| m.0 == id)
+}
+
+fn read_text(dir: &Path, name: &str) -> Result<String, TextureError> {
+    let path = dir.join(name);
+    std::fs::read_to_string(&path)
+        .map_err(|source| TextureError::Io(crate::FileError::new(path, source)))
+}
+
+fn read_bytes(dir: &Path, name: &str) -> Result<Vec<u8>, TextureError> {
+    let path = dir.join(name);
+    std::fs::read(&path).map_err(|source| TextureError::Io(crate::FileError::new(path, source)))
+}
+
+fn parse_error(path: &Path, line: usize, message: String) -> TextureError {
+    TextureError::Parse {
+        path: path.to_path_buf(),
+        line,
+        message,
+    }
+}
+
+/// The lines of a COLMAP text file with their 1-based numbers, comments (`#`) left out.
+fn data_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
+        .filter(|(_, l)| !l.trim_start().starts_with('#'))
+}
+
+fn number<T: std::str::FromStr>(
+    path: &Path,
+    line: usize,
+    what: &str,
+    s: &str,
+) -> Result<T, TextureError> {
+    s.parse().map_err(|_| {
+        parse_error(
+            path,
+            line,
+            format!(
+                "{what}: '{}' is not a valid value",
+                crate::mesh::io::show(s.as_bytes())
+            ),
+        )
+    })
+}
+
+fn parse_cameras_text(path: &Path, text: &str) -> Result<Vec<PinholeCamera>, TextureError> {
+    let mut cameras = Vec::new();
+    for (line, l) in data_lines(text).filter(|(_, l)| !l.trim().is_empty()) {
+        let f: Vec<&str> = l.split_whitespace().collect();
+        if f.len() < 4 {
+            let message = "expected 'CAMERA_ID MODEL WIDTH HEIGHT PARAMS...'".to_string();
+            return Err(parse_error(path, line, message));
+        }
+        let id = number(path, line, "CAMERA_ID", f[0])?;
+        let model = model_by_name(f[1]).ok_or_else(|| {
+            let message = format!(
+                "unknown camera model '{}'",
+                crate::mesh::io::show(f[1].as_bytes())
+            );
+            parse_error(path, line, message)
+        })?;
+        let size = (
+            number(path, line, "WIDTH", f[2])?,
+            number(path, line, "HEIGHT", f[3])?,
+        );
+        let params = f[4..]
+            .iter()
+            .map(|s| number(path, line, "PARAMS", s))
+            .collect::<Result<Vec<f64>, _>>()?;
+        cameras.push(pinhole(id, model, size, &params).map_err(|m| parse_error(path, line, m))?);
+    }
+    Ok(cameras)
+}
+
+fn parse_images_text(path: &Path, text: &str) -> Result<Vec<RegisteredImage>, TextureError> {
+    let lines: Vec<(usize, &str)> = data_lines(text).collect();
+    let mut images = Vec::new();
+    let mut k = 0;
+    while k < lines.len() {
+        let (line, l) = lines[k];
+        if l.trim().is_empty() && images.is_empty() {
+            k += 1; // blank lines before the first image
+            continue;
+        }
+        let f: Vec<&str> = l.split_whitespace().collect();
+        if f.len() < 10 {
+            let message = format!(
+                "expected 'IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME', got {} fields",
+                f.len()
+            );
+            return Err(parse_error(path, line, message));
+        }
+        let q: Vec<f64> = f[1..8]
+            .iter()
+            .map(|s| number(path, line, "QW..TZ", s))
+            .collect::<Result<_, _>>()?;
+        images.push(RegisteredImage {
+            id: number(path, line, "IMAGE_ID", f[0])?,
+            quaternion: [q[0], q[1], q[2], q[3]],
+            translation: [q[4], q[5], q[6]],
+            camera: number(path, line, "CAMERA_ID", f[8])?,
+            // A name may hold spaces: it is the rest of the line.
+            name: f[9..].join(" "),
+        });
+        k += 2; // the line of 2D points follows each image line
+    }
+    Ok(images)
+}
+
+/// A little-endian reader over a binary model file; errors name the file and the record.
+struct Bytes<'a> {
+    path: &'a Path,
+    data: &'a [u8],
+    at: usize,
+}
+
+impl Bytes<'_> {
+    fn take(&mut self, n: usize, record: &str) -> Result<&[u8], TextureError> {
+        let end = self.at.checked_add(n).filter(|&e| e <= self.data.len());
+        let Some(end) = end else {
+            return Err(TextureError::Invalid(format!(
+                "{}: truncated in {record} (byte {} of {})",
+                self.path.display(),
+                self.at,
+                self.data.len()
+            )));
+        };
+        let out = &self.data[self.at..end];
+        self.at = end;
+        Ok(out)
+    }
+    fn u64(&mut self, record: &str) -> Result<u64, TextureError> {
+        let b = self.take(8, record)?;
+        Ok(u64::from_le_bytes(b.try_into().unwrap_or([0; 8])))
+    }
+    fn i32(&mut self, record: &str) -> Result<i32, TextureError> {
+        let b = self.take(4, record)?;
+        Ok(i32::from_le_bytes(b.try_into().unwrap_or([0; 4])))
+    }
+    fn f64(&mut self, record: &str) -> Result<f64, TextureError> {
+        let b = self.take(8, record)?;
+        Ok(f64::from_le_bytes(b.try_into().unwrap_or([0; 8])))
+    }
+    fn name(&mut self, record: &str) -> Result<String, TextureError> {
+        let rest = &self.data[self.at.min(self.data.len())..];
+        let Some(len) = rest.iter().position(|&b| b == 0) else {
+            return Err(self.invalid(record, "name without its terminating NUL"));
+        };
+        let name = String::from_utf8_lossy(&rest[..len]).into_owned();
+        self.at += len + 1;
+        Ok(name)
+    }
+    /// A count of records that each take at least `min_size` bytes, checked against what is
+    /// left of the file (so a corrupt count cannot ask for a huge allocation).
+    fn count(&mut self, record: &str, min_size: usize) -> Result<usize, TextureError> {
+        let n = self.u64(record)?;
+        let left = (self.data.len() - self.at) as u64;
+        if n.saturating_mul(min_size as u64) > left {
+            return Err(self.invalid(record, &format!("{n} records do not fit in the file")));
+        }
+        Ok(n as usize)
+    }
+    fn invalid(&self, record: &str, what: &str) -> TextureError {
+        TextureError::Invalid(format!("{}: {record}: {what}", self.path.display()))
+    }
+}
+
+fn parse_cameras_binary(path: &Path, data: &[u8]) -> Result<Vec<PinholeCamera>, TextureError> {
+    let mut b = Bytes { path, data, at: 0 };
+    let n = b.count("the camera count", 24)?;
+    let mut cameras = Vec::with_capacity(n);
+    for k in 0..n {
+        let record = format!("camera record {k}");
+        let id = b.i32(&record)? as u32;
+        let model_id = b.i32(&record)?;
+        let model = model_by_id(model_id)
+            .ok_or_else(|| b.invalid(&record, &format!("unknown camera model {model_id}")))?;
+        let w = b.u64(&record)?;
+        let h = b.u64(&record)?;
+        let params = (0..model.2)
+            .map(|_| b.f64(&record))
+            .collect::<Result<Vec<f64>, _>>()?;
+        let size = (
+            u32::try_from(w).unwrap_or(u32::MAX),
+            u32::try_from(h).unwrap_or(u32::MAX),
+        );
+        cameras.push(pinhole(id, model, size, &params).map_err(|m| b.invalid(&record, &m))?);
+    }
+    Ok(cameras)
+}
+
+fn parse_images_binary(path: &Path, data: &[u8]) -> Result<Vec<RegisteredImage>, TextureError> {
+    let mut b = Bytes { path, data, at: 0 };
+    let n = b.count("the image count", 73)?;
+    let mut images = Vec::with_capacity(n);
+    for k in 0..n {
+        let record = format!("image record {k}");
+        let id = b.i32(&record)? as u32;
+        let mut v = [0.0; 7];
+        for x in &mut v {
+            *x = b.f64(&record)?;
+        }
+        let camera = b.i32(&record)? as u32;
+        let name = b.name(&record)?;
+        let points = b.count(&record, 24)?;
+        b.take(points * 24, &record)?;
+        images.push(RegisteredImage {
+            id,
+            quaternion: [v[0], v[1], v[2], v[3]],
+            translation: [v[4], v[5], v[6]],
+            camera,
+            name,
+        });
+    }
+    Ok(images)
+}
+
+/// The folder that holds the first view's image (module doc for the order searched).
+fn image_folder(dir: &Path, first: &str) -> Result<PathBuf, TextureError> {
+    let parent = dir.parent().unwrap_or(Path::new("."));
+    let grandparent = parent.parent().unwrap_or(Path::new("."));
+    let candidates = [
+        parent.join("images"),
+        grandparent.join("images"),
+        dir.join("images"),
+        dir.to_path_buf(),
+    ];
+    candidates
+        .iter()
+        .find(|c| c.join(first).is_file())
+        .cloned()
+        .ok_or_else(|| {
+            let tried: Vec<String> = candidates.iter().map(|c| c.display().to_string()).collect();
+            TextureError::Invalid(format!(
+                "{}: the image {first} of the first view is in none of {}",
+                dir.display(),
+                tried.join(", ")
+            ))
+        })
+}
+
+/// The view of `image`: its camera, the world-to-camera rotation of its quaternion and the
+/// image file in `folder` (whose size must be the camera's).
+fn view(
+    image: &RegisteredImage,
+    cameras: &[PinholeCamera],
+    folder: &Path,
+    file: &Path,
+) -> Result<ViewSpec, TextureError> {
+    let name = image.name.clone();
+    let camera = cameras
+        .iter()
+        .find(|c| c.id == image.camera)
+        .ok_or_else(|| {
+            TextureError::Invalid(format!(
+                "{}: image {} ({name}) uses camera {}, which cameras.* does not define",
+                file.display(),
+                image.id,
+                image.camera
+            ))
+        })?;
+    let rotation = rotation(image.quaternion).ok_or_else(|| {
+        TextureError::view(
+            &name,
+            "QW QX QY QZ",
+            format!("{:?} is not a rotation", image.quaternion),
+        )
+    })?;
+    let image_path = folder.join(&image.name);
+    let size = image::image_dimensions(&image_path).map_err(|e| TextureError::Image {
+        view: name.clone(),
+        path: image_path.clone(),
+        message: e.to_string(),
+    })?;
+    if size != (camera.width, camera.height) {
+        let message = format!(
+            "the image is {}x{}, its camera {} is {}x{}",
+            size.0, size.1, camera.id, camera.width, camera.height
+        );
+        return Err(TextureError::view(&name, "size", message));
+    }
+    let k = [
+        [camera.fx, 0.0, camera.cx - 0.5],
+        [0.0, camera.fy, camera.cy - 0.5],
+        [0.0, 0.0, 1.0],
+    ];
+    let camera = Camera::from_krt(k, rotation, image.translation, size.0, size.1)
+        .map_err(|e| TextureError::camera(&name, e))?;
+    Ok(ViewSpec {
+        name,
+        image_path,
+        camera,
+    })
+}
+
+/// The rotation matrix of quaternion (w, x, y, z), normalised; `None` when it is zero or not
+/// finite.
+fn rotation(q: [f64; 4]) -> Option<[[f64; 3]; 3]> {
+    let norm = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if !(norm.is_finite() && norm > 0.0) {
+        return None;
+    }
+    let [w, x, y, z] = q.map(|v| v / norm);
+    Some([
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - w * z),
+            2.0 * (x * z + w * y),
+        ],
+        [
+            2.0 * (x * y + w * z),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - w * x),
+        ],
+        [
+            2.0 * (x * z - w * y),
+            2.0 * (y * z + w * x),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
+    ])
+}
