@@ -1049,7 +1049,8 @@ fn colmap_models_with_distortion_or_missing_parts_are_refused() {
     std::fs::write(sparse.join("images.txt"), "1 1 0 0 0 0 0 4 2 a.png\n\n").unwrap();
     let e = read_views(&sparse).expect_err("no camera 2").to_string();
     assert!(
-        e.contains("uses camera 2, which cameras.* does not define"),
+        e.contains("images.txt: image 1 (a.png) uses camera 2, which")
+            && e.contains("cameras.txt does not define"),
         "{e}"
     );
     std::fs::write(sparse.join("images.txt"), "1 0 0 0 0 0 0 4 1 a.png\n").unwrap();
@@ -1063,9 +1064,54 @@ fn colmap_models_with_distortion_or_missing_parts_are_refused() {
     std::fs::write(sparse.join("images.txt"), image_line).unwrap();
     let e = read_views(&sparse).expect_err("size").to_string();
     assert!(e.contains("the image is 8x6, its camera 1 is 64x64"), "{e}");
+    assert!(e.contains("cameras.txt: view 'a.png'"), "{e}");
+    // COLMAP's own reading: a BOM, comments and blank lines between images are fine; a file
+    // without the line of 2D points after each image is refused (it lost every second
+    // image), and so are repeated ids.
+    std::fs::write(
+        sparse.join("cameras.txt"),
+        "\u{feff}1 PINHOLE 8 6 5 5 4 3\n",
+    )
+    .unwrap();
+    let two = "# c\n1 1 0 0 0 0 0 4 1 a.png\n\n\n# c\n2 1 0 0 0 0 0 5 1 a2.png\n1 2 -1\n\n";
+    std::fs::write(sparse.join("a2.png"), fixture_png_bytes()).unwrap();
+    std::fs::write(sparse.join("images.txt"), two).unwrap();
+    let views = read_views(&sparse).expect("a BOM and blank lines are fine");
+    assert_eq!(views.len(), 2);
+    let no_points = "1 1 0 0 0 0 0 4 1 a.png\n2 1 0 0 0 0 0 5 1 a2.png\n";
+    std::fs::write(sparse.join("images.txt"), no_points).unwrap();
+    let e = read_views(&sparse)
+        .expect_err("no points lines")
+        .to_string();
+    assert!(
+        e.contains("images.txt:2: expected the 2D points of image 1"),
+        "{e}"
+    );
+    let same_id = "1 1 0 0 0 0 0 4 1 a.png\n\n1 1 0 0 0 0 0 5 1 a2.png\n\n";
+    std::fs::write(sparse.join("images.txt"), same_id).unwrap();
+    let e = read_views(&sparse)
+        .expect_err("repeated image id")
+        .to_string();
+    assert!(e.contains("images.txt: image id 1 is listed twice"), "{e}");
+    let twice = "1 PINHOLE 8 6 5 5 4 3\n1 PINHOLE 8 6 6 6 4 3\n";
+    std::fs::write(sparse.join("cameras.txt"), twice).unwrap();
+    std::fs::write(sparse.join("images.txt"), image_line).unwrap();
+    let e = read_views(&sparse)
+        .expect_err("repeated camera id")
+        .to_string();
+    assert!(
+        e.contains("cameras.txt: camera id 1 is defined twice"),
+        "{e}"
+    );
+    std::fs::remove_file(sparse.join("images.txt")).unwrap();
+    let e = read_views(&sparse).expect_err("half a model").to_string();
+    assert!(
+        e.contains("a COLMAP model needs cameras.txt and images.txt"),
+        "{e}"
+    );
+    assert!(e.contains("found only cameras.txt"), "{e}");
     // Binary: a count that does not fit, a truncated record.
     std::fs::remove_file(sparse.join("cameras.txt")).unwrap();
-    std::fs::remove_file(sparse.join("images.txt")).unwrap();
     std::fs::write(sparse.join("cameras.bin"), u64::MAX.to_le_bytes()).unwrap();
     std::fs::write(sparse.join("images.bin"), 0u64.to_le_bytes()).unwrap();
     let e = read_views(&sparse).expect_err("huge count").to_string();
@@ -1083,6 +1129,21 @@ fn colmap_models_with_distortion_or_missing_parts_are_refused() {
     let e = read_views(&sparse).expect_err("truncated").to_string();
     assert!(
         e.contains("cameras.bin: truncated in camera record 0 (byte 40 of 40)"),
+        "{e}"
+    );
+    // SIMPLE_PINHOLE (3 parameters) with 4 written: the last 8 bytes are left over.
+    let mut long = 1u64.to_le_bytes().to_vec();
+    long.extend(1i32.to_le_bytes());
+    long.extend(0i32.to_le_bytes());
+    long.extend(8u64.to_le_bytes());
+    long.extend(6u64.to_le_bytes());
+    [5.0f64, 5.0, 4.0, 3.0]
+        .iter()
+        .for_each(|p| long.extend(p.to_le_bytes()));
+    std::fs::write(sparse.join("cameras.bin"), &long).unwrap();
+    let e = read_views(&sparse).expect_err("trailing bytes").to_string();
+    assert!(
+        e.contains("cameras.bin: 8 bytes after the last record (byte 56 of 64)"),
         "{e}"
     );
 }

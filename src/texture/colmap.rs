@@ -25,23 +25,54 @@ use super::error::TextureError;
 use crate::render::Camera;
 use std::path::{Path, PathBuf};
 
-/// Whether `dir` holds a COLMAP model (`cameras.txt` and `images.txt`, or the `.bin` pair).
-pub fn is_colmap_model(dir: &Path) -> bool {
-    let both = |ext: &str| {
+/// The files of a COLMAP model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModelFormat {
+    /// `cameras.txt` and `images.txt`.
+    Text,
+    /// `cameras.bin` and `images.bin`.
+    Binary,
+}
+
+impl ModelFormat {
+    fn extension(self) -> &'static str {
+        match self {
+            ModelFormat::Text => "txt",
+            ModelFormat::Binary => "bin",
+        }
+    }
+}
+
+/// The format of the COLMAP model in `dir`: text when `cameras.txt` and `images.txt` are both
+/// there, else binary when the `.bin` pair is; `None` otherwise.
+pub fn model_format(dir: &Path) -> Option<ModelFormat> {
+    let both = |f: ModelFormat| {
+        let ext = f.extension();
         dir.join(format!("cameras.{ext}")).is_file() && dir.join(format!("images.{ext}")).is_file()
     };
-    both("txt") || both("bin")
+    [ModelFormat::Text, ModelFormat::Binary]
+        .into_iter()
+        .find(|&f| both(f))
+}
+
+/// Whether `dir` holds a COLMAP model, or part of one (a `cameras.*` or `images.*` file).
+pub fn is_colmap_model(dir: &Path) -> bool {
+    ["cameras.txt", "images.txt", "cameras.bin", "images.bin"]
+        .iter()
+        .any(|f| dir.join(f).is_file())
 }
 
 /// The file of `dir`'s model that describes the images (`images.txt` or `images.bin`), for
 /// error messages about a view.
 pub fn images_file(dir: &Path) -> PathBuf {
-    let txt = dir.join("images.txt");
-    if txt.is_file() {
-        txt
-    } else {
-        dir.join("images.bin")
-    }
+    let ext = model_format(dir).unwrap_or(ModelFormat::Text).extension();
+    dir.join(format!("images.{ext}"))
+}
+
+/// The file of `dir`'s model that describes the cameras.
+fn cameras_file(dir: &Path) -> PathBuf {
+    let ext = model_format(dir).unwrap_or(ModelFormat::Text).extension();
+    dir.join(format!("cameras.{ext}"))
 }
 
 /// Reads the views of the COLMAP model in `dir` (module doc): text files when present, else
@@ -50,18 +81,18 @@ pub fn images_file(dir: &Path) -> PathBuf {
 /// not its camera's, an image that is in none of the folders searched. Cost: O(file size)
 /// plus reading each image header.
 pub fn read_colmap(dir: &Path) -> Result<Vec<ViewSpec>, TextureError> {
-    let (cameras, images) = if dir.join("cameras.txt").is_file() {
-        let cameras =
-            parse_cameras_text(&dir.join("cameras.txt"), &read_text(dir, "cameras.txt")?)?;
-        let images = parse_images_text(&dir.join("images.txt"), &read_text(dir, "images.txt")?)?;
-        (cameras, images)
-    } else {
-        let cameras =
-            parse_cameras_binary(&dir.join("cameras.bin"), &read_bytes(dir, "cameras.bin")?)?;
-        let images = parse_images_binary(&dir.join("images.bin"), &read_bytes(dir, "images.bin")?)?;
-        (cameras, images)
+    let (cameras, mut images) = match model_format(dir) {
+        Some(ModelFormat::Text) => (
+            parse_cameras_text(&dir.join("cameras.txt"), &read_text(dir, "cameras.txt")?)?,
+            parse_images_text(&dir.join("images.txt"), &read_text(dir, "images.txt")?)?,
+        ),
+        Some(ModelFormat::Binary) => (
+            parse_cameras_binary(&dir.join("cameras.bin"), &read_bytes(dir, "cameras.bin")?)?,
+            parse_images_binary(&dir.join("images.bin"), &read_bytes(dir, "images.bin")?)?,
+        ),
+        None => return Err(incomplete_model(dir)),
     };
-    let mut images = images;
+    check_unique_ids(dir, &cameras, &images)?;
     images.sort_by_key(|i| i.id);
     let Some(first) = images.first() else {
         return Ok(Vec::new());
@@ -69,8 +100,47 @@ pub fn read_colmap(dir: &Path) -> Result<Vec<ViewSpec>, TextureError> {
     let folder = image_folder(dir, &first.name)?;
     images
         .iter()
-        .map(|image| view(image, &cameras, &folder, &images_file(dir)))
+        .map(|image| view(image, &cameras, &folder, dir))
         .collect()
+}
+
+/// The error for a folder with only part of a COLMAP model.
+fn incomplete_model(dir: &Path) -> TextureError {
+    let found: Vec<&str> = ["cameras.txt", "images.txt", "cameras.bin", "images.bin"]
+        .into_iter()
+        .filter(|f| dir.join(f).is_file())
+        .collect();
+    TextureError::Invalid(format!(
+        "{}: a COLMAP model needs cameras.txt and images.txt, or cameras.bin and images.bin; \
+         found only {}",
+        dir.display(),
+        found.join(" and ")
+    ))
+}
+
+/// Camera ids and image ids must each be distinct (COLMAP's are).
+fn check_unique_ids(
+    dir: &Path,
+    cameras: &[PinholeCamera],
+    images: &[RegisteredImage],
+) -> Result<(), TextureError> {
+    let repeated = |mut ids: Vec<u32>| {
+        ids.sort_unstable();
+        ids.windows(2).find(|w| w[0] == w[1]).map(|w| w[0])
+    };
+    if let Some(id) = repeated(cameras.iter().map(|c| c.id).collect()) {
+        let message = format!("camera id {id} is defined twice");
+        return Err(invalid(&cameras_file(dir), &message));
+    }
+    if let Some(id) = repeated(images.iter().map(|i| i.id).collect()) {
+        let message = format!("image id {id} is listed twice");
+        return Err(invalid(&images_file(dir), &message));
+    }
+    Ok(())
+}
+
+fn invalid(file: &Path, message: &str) -> TextureError {
+    TextureError::Invalid(format!("{}: {message}", file.display()))
 }
 
 /// One camera of `cameras.*`: id, size and the pinhole intrinsics (COLMAP pixel origin).
@@ -161,8 +231,13 @@ fn model_by_id(id: i32) -> Option<(i32, &'static str, usize, Option<usize>)> {
 
 fn read_text(dir: &Path, name: &str) -> Result<String, TextureError> {
     let path = dir.join(name);
-    std::fs::read_to_string(&path)
-        .map_err(|source| TextureError::Io(crate::FileError::new(path, source)))
+    let text = std::fs::read_to_string(&path)
+        .map_err(|source| TextureError::Io(crate::FileError::new(path, source)))?;
+    // A UTF-8 byte-order mark (some editors write one) is not part of the first line.
+    Ok(text
+        .strip_prefix('\u{feff}')
+        .map(str::to_string)
+        .unwrap_or(text))
 }
 
 fn read_bytes(dir: &Path, name: &str) -> Result<Vec<u8>, TextureError> {
@@ -233,39 +308,68 @@ fn parse_cameras_text(path: &Path, text: &str) -> Result<Vec<PinholeCamera>, Tex
     Ok(cameras)
 }
 
+/// `images.txt` as COLMAP's `ReadImagesText` reads it: blank and comment lines are skipped
+/// between images; each image line is followed by its line of 2D points (possibly empty),
+/// which must hold (X, Y, POINT3D_ID) triples, so a file without the points lines is refused
+/// instead of losing every second image.
 fn parse_images_text(path: &Path, text: &str) -> Result<Vec<RegisteredImage>, TextureError> {
-    let lines: Vec<(usize, &str)> = data_lines(text).collect();
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
     let mut images = Vec::new();
-    let mut k = 0;
-    while k < lines.len() {
-        let (line, l) = lines[k];
-        if l.trim().is_empty() && images.is_empty() {
-            k += 1; // blank lines before the first image
+    while let Some((line, l)) = lines.next() {
+        if l.trim().is_empty() || l.trim_start().starts_with('#') {
             continue;
         }
-        let f: Vec<&str> = l.split_whitespace().collect();
-        if f.len() < 10 {
-            let message = format!(
-                "expected 'IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME', got {} fields",
-                f.len()
-            );
-            return Err(parse_error(path, line, message));
+        let image = parse_image_line(path, line, l)?;
+        if let Some((points_line, points)) = lines.next() {
+            check_points_line(path, points_line, points, &image)?;
         }
-        let q: Vec<f64> = f[1..8]
-            .iter()
-            .map(|s| number(path, line, "QW..TZ", s))
-            .collect::<Result<_, _>>()?;
-        images.push(RegisteredImage {
-            id: number(path, line, "IMAGE_ID", f[0])?,
-            quaternion: [q[0], q[1], q[2], q[3]],
-            translation: [q[4], q[5], q[6]],
-            camera: number(path, line, "CAMERA_ID", f[8])?,
-            // A name may hold spaces: it is the rest of the line.
-            name: f[9..].join(" "),
-        });
-        k += 2; // the line of 2D points follows each image line
+        images.push(image);
     }
     Ok(images)
+}
+
+fn parse_image_line(path: &Path, line: usize, l: &str) -> Result<RegisteredImage, TextureError> {
+    let f: Vec<&str> = l.split_whitespace().collect();
+    if f.len() < 10 {
+        let message = format!(
+            "expected 'IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME', got {} fields",
+            f.len()
+        );
+        return Err(parse_error(path, line, message));
+    }
+    let q: Vec<f64> = f[1..8]
+        .iter()
+        .map(|s| number(path, line, "QW..TZ", s))
+        .collect::<Result<_, _>>()?;
+    Ok(RegisteredImage {
+        id: number(path, line, "IMAGE_ID", f[0])?,
+        quaternion: [q[0], q[1], q[2], q[3]],
+        translation: [q[4], q[5], q[6]],
+        camera: number(path, line, "CAMERA_ID", f[8])?,
+        // COLMAP reads the name up to the next space.
+        name: f[9].to_string(),
+    })
+}
+
+fn check_points_line(
+    path: &Path,
+    line: usize,
+    l: &str,
+    image: &RegisteredImage,
+) -> Result<(), TextureError> {
+    let f: Vec<&str> = l.split_whitespace().collect();
+    if f.len() % 3 == 0 && f.iter().all(|s| s.parse::<f64>().is_ok()) {
+        return Ok(());
+    }
+    let message = format!(
+        "expected the 2D points of image {} (X Y POINT3D_ID triples, or an empty line): each \
+         image line is followed by its points line",
+        image.id
+    );
+    Err(parse_error(path, line, message))
 }
 
 /// A little-endian reader over a binary model file; errors name the file and the record.
@@ -324,6 +428,21 @@ impl Bytes<'_> {
     fn invalid(&self, record: &str, what: &str) -> TextureError {
         TextureError::Invalid(format!("{}: {record}: {what}", self.path.display()))
     }
+    /// Errors when bytes are left after the last record (a count or a record size that is
+    /// not the file's).
+    fn finish(&self) -> Result<(), TextureError> {
+        let left = self.data.len() - self.at;
+        if left == 0 {
+            return Ok(());
+        }
+        Err(TextureError::Invalid(format!(
+            "{}: {left} bytes after the last record (byte {} of {}): a count or a camera \
+             model that does not match the data",
+            self.path.display(),
+            self.at,
+            self.data.len()
+        )))
+    }
 }
 
 fn parse_cameras_binary(path: &Path, data: &[u8]) -> Result<Vec<PinholeCamera>, TextureError> {
@@ -341,12 +460,13 @@ fn parse_cameras_binary(path: &Path, data: &[u8]) -> Result<Vec<PinholeCamera>, 
         let params = (0..model.2)
             .map(|_| b.f64(&record))
             .collect::<Result<Vec<f64>, _>>()?;
-        let size = (
-            u32::try_from(w).unwrap_or(u32::MAX),
-            u32::try_from(h).unwrap_or(u32::MAX),
-        );
+        let size = match (u32::try_from(w), u32::try_from(h)) {
+            (Ok(w), Ok(h)) => (w, h),
+            _ => return Err(b.invalid(&record, &format!("image size {w}x{h} is too large"))),
+        };
         cameras.push(pinhole(id, model, size, &params).map_err(|m| b.invalid(&record, &m))?);
     }
+    b.finish()?;
     Ok(cameras)
 }
 
@@ -373,6 +493,7 @@ fn parse_images_binary(path: &Path, data: &[u8]) -> Result<Vec<RegisteredImage>,
             name,
         });
     }
+    b.finish()?;
     Ok(images)
 }
 
@@ -401,44 +522,43 @@ fn image_folder(dir: &Path, first: &str) -> Result<PathBuf, TextureError> {
 }
 
 /// The view of `image`: its camera, the world-to-camera rotation of its quaternion and the
-/// image file in `folder` (whose size must be the camera's).
+/// image file in `folder` (whose size must be the camera's). Errors about the camera name
+/// `cameras.*`, about the pose `images.*`.
 fn view(
     image: &RegisteredImage,
     cameras: &[PinholeCamera],
     folder: &Path,
-    file: &Path,
+    dir: &Path,
 ) -> Result<ViewSpec, TextureError> {
     let name = image.name.clone();
     let camera = cameras
         .iter()
         .find(|c| c.id == image.camera)
         .ok_or_else(|| {
-            TextureError::Invalid(format!(
-                "{}: image {} ({name}) uses camera {}, which cameras.* does not define",
-                file.display(),
+            let message = format!(
+                "image {} ({name}) uses camera {}, which {} does not define",
                 image.id,
-                image.camera
-            ))
+                image.camera,
+                cameras_file(dir).display()
+            );
+            invalid(&images_file(dir), &message)
         })?;
     let rotation = rotation(image.quaternion).ok_or_else(|| {
-        TextureError::view(
-            &name,
-            "QW QX QY QZ",
-            format!("{:?} is not a rotation", image.quaternion),
-        )
+        let q = image.quaternion;
+        TextureError::view(&name, "QW QX QY QZ", format!("{q:?} is not a rotation"))
     })?;
     let image_path = folder.join(&image.name);
-    let size = image::image_dimensions(&image_path).map_err(|e| TextureError::Image {
-        view: name.clone(),
-        path: image_path.clone(),
-        message: e.to_string(),
-    })?;
+    let size = image_size(&name, &image_path, folder)?;
+    let in_cameras_file = |e: TextureError| TextureError::InCameraFile {
+        path: cameras_file(dir),
+        source: Box::new(e),
+    };
     if size != (camera.width, camera.height) {
         let message = format!(
             "the image is {}x{}, its camera {} is {}x{}",
             size.0, size.1, camera.id, camera.width, camera.height
         );
-        return Err(TextureError::view(&name, "size", message));
+        return Err(in_cameras_file(TextureError::view(&name, "size", message)));
     }
     let k = [
         [camera.fx, 0.0, camera.cx - 0.5],
@@ -446,7 +566,7 @@ fn view(
         [0.0, 0.0, 1.0],
     ];
     let camera = Camera::from_krt(k, rotation, image.translation, size.0, size.1)
-        .map_err(|e| TextureError::camera(&name, e))?;
+        .map_err(|e| in_cameras_file(TextureError::camera(&name, e)))?;
     Ok(ViewSpec {
         name,
         image_path,
@@ -454,13 +574,34 @@ fn view(
     })
 }
 
+/// The size of the image at `path`; a missing one says that the folder was chosen by the
+/// first view's image.
+fn image_size(view: &str, path: &Path, folder: &Path) -> Result<(u32, u32), TextureError> {
+    let error = |message: String| TextureError::Image {
+        view: view.to_string(),
+        path: path.to_path_buf(),
+        message,
+    };
+    if !path.is_file() {
+        return Err(error(format!(
+            "missing (images are read from {}, the folder that holds the first view's image)",
+            folder.display()
+        )));
+    }
+    image::image_dimensions(path).map_err(|e| error(e.to_string()))
+}
+
 /// The rotation matrix of quaternion (w, x, y, z), normalised; `None` when it is zero or not
 /// finite.
 fn rotation(q: [f64; 4]) -> Option<[[f64; 3]; 3]> {
-    let norm = q.iter().map(|x| x * x).sum::<f64>().sqrt();
-    if !(norm.is_finite() && norm > 0.0) {
+    // Scaled by the largest entry first, so that tiny or huge quaternions neither underflow
+    // nor overflow.
+    let largest = q.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if !(q.iter().all(|x| x.is_finite()) && largest > 0.0) {
         return None;
     }
+    let q = q.map(|v| v / largest);
+    let norm = q.iter().map(|x| x * x).sum::<f64>().sqrt();
     let [w, x, y, z] = q.map(|v| v / norm);
     Some([
         [

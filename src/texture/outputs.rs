@@ -111,10 +111,7 @@ pub fn stitch_files(o: &OutputInputs) -> Result<StitchFiles, TextureError> {
         if let Some(p) = psnr(&img, &o.images[k], &mask) {
             render_psnr.push((name.clone(), p));
         }
-        let stem = Path::new(name)
-            .file_stem()
-            .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned());
-        files.push((format!("render_{stem}.png"), png_bytes(&img.to_rgb8())?));
+        files.push((render_file_name(name), png_bytes(&img.to_rgb8())?));
     }
     let mut warnings = Vec::new();
     if let Some(uvs) = o.corner_uvs {
@@ -127,6 +124,19 @@ pub fn stitch_files(o: &OutputInputs) -> Result<StitchFiles, TextureError> {
         render_psnr,
         warnings,
     })
+}
+
+/// The file of the render into view `name`: `render_STEM.png`, STEM the name without its
+/// extension and with path separators as `_`, so that views named `a/v0.png` and `b/v0.png`
+/// (COLMAP names images by their path) get distinct files inside the output folder.
+pub fn render_file_name(name: &str) -> String {
+    let stem = Path::new(name).with_extension("");
+    let stem: String = stem
+        .to_string_lossy()
+        .chars()
+        .map(|c| if c == '/' || c == '\\' { '_' } else { c })
+        .collect();
+    format!("render_{stem}.png")
 }
 
 /// The views of a synthetic scene as files for folder `dir`: `viewKK.png` per view and a
@@ -149,4 +159,19 @@ pub fn scene_view_files(
     }
     files.push(("cameras.json".into(), encode_json(&specs, dir).into_bytes()));
     Ok(files)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn render_files_of_views_in_subfolders_stay_apart() {
+        assert_eq!(render_file_name("view00.png"), "render_view00.png");
+        assert_eq!(render_file_name("a/view00.png"), "render_a_view00.png");
+        assert_eq!(render_file_name("b/view00.png"), "render_b_view00.png");
+        assert_eq!(render_file_name("../up.jpg"), "render_.._up.png");
+        assert_eq!(render_file_name("/abs/x.png"), "render__abs_x.png");
+        assert_eq!(render_file_name("noext"), "render_noext.png");
+    }
 }
