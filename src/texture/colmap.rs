@@ -166,31 +166,56 @@ struct RegisteredImage {
     name: String,
 }
 
-/// COLMAP's camera models: (id, name, number of parameters, index of the first distortion
-/// parameter or `None` for models that are not a pinhole even without distortion).
-const MODELS: [(i32, &str, usize, Option<usize>); 11] = [
-    (0, "SIMPLE_PINHOLE", 3, Some(3)),
-    (1, "PINHOLE", 4, Some(4)),
-    (2, "SIMPLE_RADIAL", 4, Some(3)),
-    (3, "RADIAL", 5, Some(3)),
-    (4, "OPENCV", 8, Some(4)),
-    (5, "OPENCV_FISHEYE", 8, None),
-    (6, "FULL_OPENCV", 12, Some(4)),
-    (7, "FOV", 5, None),
-    (8, "SIMPLE_RADIAL_FISHEYE", 4, None),
-    (9, "RADIAL_FISHEYE", 5, None),
-    (10, "THIN_PRISM_FISHEYE", 12, None),
+/// A COLMAP camera model.
+#[derive(Debug, Clone, Copy)]
+struct Model {
+    id: i32,
+    name: &'static str,
+    /// Number of parameters.
+    params: usize,
+    /// Index of the first distortion parameter; `None` for models that are not a pinhole
+    /// even without distortion (fisheye, FOV).
+    distortion: Option<usize>,
+}
+
+const fn model(id: i32, name: &'static str, params: usize, distortion: Option<usize>) -> Model {
+    Model {
+        id,
+        name,
+        params,
+        distortion,
+    }
+}
+
+/// COLMAP's camera models (`colmap/sensor/models.h`).
+const MODELS: [Model; 11] = [
+    model(0, "SIMPLE_PINHOLE", 3, Some(3)),
+    model(1, "PINHOLE", 4, Some(4)),
+    model(2, "SIMPLE_RADIAL", 4, Some(3)),
+    model(3, "RADIAL", 5, Some(3)),
+    model(4, "OPENCV", 8, Some(4)),
+    model(5, "OPENCV_FISHEYE", 8, None),
+    model(6, "FULL_OPENCV", 12, Some(4)),
+    model(7, "FOV", 5, None),
+    model(8, "SIMPLE_RADIAL_FISHEYE", 4, None),
+    model(9, "RADIAL_FISHEYE", 5, None),
+    model(10, "THIN_PRISM_FISHEYE", 12, None),
 ];
 
 /// The pinhole camera of model `model` (an entry of [`MODELS`]) with `params`, or what is
 /// wrong with it.
 fn pinhole(
     id: u32,
-    model: (i32, &str, usize, Option<usize>),
+    model: Model,
     size: (u32, u32),
     params: &[f64],
 ) -> Result<PinholeCamera, String> {
-    let (_, name, n, distortion) = model;
+    let Model {
+        name,
+        params: n,
+        distortion,
+        ..
+    } = model;
     if params.len() != n {
         return Err(format!("{name} has {n} parameters, got {}", params.len()));
     }
@@ -221,12 +246,12 @@ fn pinhole(
     })
 }
 
-fn model_by_name(name: &str) -> Option<(i32, &'static str, usize, Option<usize>)> {
-    MODELS.iter().copied().find(|m| m.1 == name)
+fn model_by_name(name: &str) -> Option<Model> {
+    MODELS.iter().copied().find(|m| m.name == name)
 }
 
-fn model_by_id(id: i32) -> Option<(i32, &'static str, usize, Option<usize>)> {
-    MODELS.iter().copied().find(|m| m.0 == id)
+fn model_by_id(id: i32) -> Option<Model> {
+    MODELS.iter().copied().find(|m| m.id == id)
 }
 
 fn read_text(dir: &Path, name: &str) -> Result<String, TextureError> {
@@ -457,7 +482,7 @@ fn parse_cameras_binary(path: &Path, data: &[u8]) -> Result<Vec<PinholeCamera>, 
             .ok_or_else(|| b.invalid(&record, &format!("unknown camera model {model_id}")))?;
         let w = b.u64(&record)?;
         let h = b.u64(&record)?;
-        let params = (0..model.2)
+        let params = (0..model.params)
             .map(|_| b.f64(&record))
             .collect::<Result<Vec<f64>, _>>()?;
         let size = match (u32::try_from(w), u32::try_from(h)) {
