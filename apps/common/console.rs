@@ -3,7 +3,7 @@
 //! fills the disk. Standard output is written with [`print_out`], which returns the failure
 //! as an error; a closed pipe is then a quiet, successful exit ([`exit_code`]), as in ripgrep.
 //! Messages on standard error go through [`note!`], which drops what cannot be written, since
-//! there is nowhere left to report it.
+//! there is nowhere left to report it; clap's help and usage errors through [`parse_args`].
 
 use std::fmt;
 use std::io::{self, Write};
