@@ -1004,10 +1004,10 @@ fn colmap_models_read_as_the_views_they_describe() {
     }
 }
 
-/// COLMAP inputs that texturing cannot use are refused with the file, line or record and
-/// what to do.
+/// COLMAP inputs that texturing cannot use (fisheye lenses, broken files) are refused with
+/// the file, line or record and what to do.
 #[test]
-fn colmap_models_with_distortion_or_missing_parts_are_refused() {
+fn colmap_models_with_fisheye_lenses_or_missing_parts_are_refused() {
     let dir = tempfile::tempdir().expect("temp dir");
     let d = dir.path();
     let sparse = d.join("sparse");
@@ -1015,12 +1015,12 @@ fn colmap_models_with_distortion_or_missing_parts_are_refused() {
     let image_line = "1 1 0 0 0 0 0 4 1 a.png\n\n";
     let cases = [
         (
-            "1 SIMPLE_RADIAL 64 64 50 32 32 0.1\n",
-            "cameras.txt:1: camera 1: SIMPLE_RADIAL with distortion (0.1) is not supported; undistort",
+            "1 SIMPLE_RADIAL 64 64 50 32 32 inf\n",
+            "cameras.txt:1: camera 1: SIMPLE_RADIAL has a distortion coefficient that is not finite",
         ),
         (
             "1 OPENCV_FISHEYE 64 64 50 50 32 32 0 0 0 0\n",
-            "camera 1: model OPENCV_FISHEYE is not a pinhole camera",
+            "cameras.txt:1: camera 1: model OPENCV_FISHEYE is not supported (a fisheye or FOV lens); undistort",
         ),
         (
             "1 PINHOLE 64 64 50 50 32\n",
@@ -1154,4 +1154,142 @@ fn fixture_png_bytes() -> Vec<u8> {
         .write_to(&mut bytes, image::ImageFormat::Png)
         .unwrap();
     bytes.into_inner()
+}
+
+/// Photos taken through a lens (COLMAP `OPENCV` and `SIMPLE_RADIAL` cameras, as a
+/// reconstruction's own `sparse/0` has them) are undistorted when loaded: they come back to
+/// the pinhole images they were made from.
+#[test]
+fn colmap_views_with_lens_distortion_are_undistorted() {
+    use meshpatch::texture::distortion::LensDistortion;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    // Pinhole images with detail everywhere, and their cameras.
+    let (w, h) = (96u32, 80u32);
+    let id = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    let cam = meshpatch::render::Camera::from_krt(
+        [[80.0, 0.0, 47.0], [0.0, 80.0, 40.0], [0.0, 0.0, 1.0]],
+        id,
+        [0.0, 0.0, 4.0],
+        w,
+        h,
+    )
+    .unwrap();
+    let pattern = |u: f64, v: f64| {
+        let s = (u / 3.0).sin() * (v / 4.0).cos();
+        [0.5 + 0.4 * s as f32, 0.5 - 0.3 * s as f32, 0.5]
+    };
+    let mut pinhole = ViewImage {
+        width: w,
+        height: h,
+        pixels: Vec::new(),
+        valid: None,
+    };
+    for v in 0..h {
+        for u in 0..w {
+            pinhole.pixels.push(pattern(u as f64, v as f64));
+        }
+    }
+    let scene_cameras = [cam, cam];
+    let scene_images = [pinhole.clone(), pinhole];
+    let lenses = [
+        (
+            "OPENCV",
+            LensDistortion {
+                k: [-0.12, 0.02, 0.0, 0.0, 0.0, 0.0],
+                p: [0.003, -0.002],
+            },
+        ),
+        (
+            "SIMPLE_RADIAL",
+            LensDistortion {
+                k: [0.08, 0.0, 0.0, 0.0, 0.0, 0.0],
+                p: [0.0; 2],
+            },
+        ),
+    ];
+    let (sparse, images) = (d.join("sparse"), d.join("images"));
+    std::fs::create_dir_all(&sparse).unwrap();
+    std::fs::create_dir_all(&images).unwrap();
+    let mut cameras_txt = String::new();
+    let mut images_txt = String::new();
+    for (k, ((model, lens), (cam, pinhole))) in lenses
+        .iter()
+        .zip(scene_cameras.iter().zip(&scene_images))
+        .enumerate()
+    {
+        // The photo: each of its pixels shows the pinhole image at its ideal position.
+        let (w, h) = (cam.width, cam.height);
+        let photo = image::RgbImage::from_fn(w, h, |u, v| {
+            let xd = (u as f64 - cam.cx) / cam.fx;
+            let yd = (v as f64 - cam.cy) / cam.fy;
+            let (mut x, mut y) = (xd, yd);
+            for _ in 0..50 {
+                let (dx, dy) = lens.distort(x, y);
+                x += xd - dx;
+                y += yd - dy;
+            }
+            let c = pinhole.bilinear(cam.fx * x + cam.cx, cam.fy * y + cam.cy);
+            image::Rgb(c.map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8))
+        });
+        let name = format!("photo{k}.png");
+        photo.save(images.join(&name)).unwrap();
+        let (cx, cy) = (cam.cx + 0.5, cam.cy + 0.5);
+        let params = match *model {
+            "OPENCV" => format!(
+                "{} {} {cx} {cy} {} {} {} {}",
+                cam.fx, cam.fy, lens.k[0], lens.k[1], lens.p[0], lens.p[1]
+            ),
+            _ => format!("{} {cx} {cy} {}", cam.fx, lens.k[0]),
+        };
+        cameras_txt.push_str(&format!("{} {model} {w} {h} {params}\n", k + 1));
+        let q = quaternion(&cam.rotation);
+        let t = cam.translation;
+        images_txt.push_str(&format!(
+            "{} {} {} {} {} {} {} {} {} {name}\n\n",
+            k + 1,
+            q[0],
+            q[1],
+            q[2],
+            q[3],
+            t[0],
+            t[1],
+            t[2],
+            k + 1
+        ));
+    }
+    std::fs::write(sparse.join("cameras.txt"), cameras_txt).unwrap();
+    std::fs::write(sparse.join("images.txt"), images_txt).unwrap();
+    let views = read_views(&sparse).expect("reads");
+    for (k, view) in views.iter().enumerate() {
+        assert_eq!(view.distortion, Some(lenses[k].1), "view {k}");
+        let loaded = ViewImage::load(view).expect("loads");
+        let pinhole = &scene_images[k];
+        let mask = loaded.valid_mask(None);
+        let (mut sum, mut n) = (0.0f64, 0usize);
+        for (i, _) in mask.iter().enumerate().filter(|(_, &m)| m) {
+            sum += (0..3)
+                .map(|c| f64::from((loaded.pixels[i][c] - pinhole.pixels[i][c]).abs()))
+                .sum::<f64>();
+            n += 1;
+        }
+        let mean = sum / (3 * n) as f64;
+        assert!(
+            n > loaded.pixels.len() * 3 / 4,
+            "view {k}: {n} valid pixels"
+        );
+        // Without undistortion the photo differs from the pinhole image far more.
+        let raw = ViewImage::from_rgb8(&image::open(&view.image_path).unwrap().to_rgb8());
+        let raw_mean = raw
+            .pixels
+            .iter()
+            .zip(&pinhole.pixels)
+            .map(|(a, b)| (0..3).map(|c| f64::from((a[c] - b[c]).abs())).sum::<f64>())
+            .sum::<f64>()
+            / (3 * raw.pixels.len()) as f64;
+        assert!(
+            mean < 0.01 && mean < raw_mean / 3.0,
+            "view {k}: {mean} vs {raw_mean}"
+        );
+    }
 }

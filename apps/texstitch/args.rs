@@ -81,8 +81,8 @@ pub struct Common {
 pub struct StitchArgs {
     /// Input mesh (OBJ, OFF, PLY, STL). Without arguments: the built-in synthetic scene.
     pub mesh: Option<PathBuf>,
-    /// Cameras: a COLMAP sparse model folder (undistorted), a Middlebury *_par.txt, a folder of
-    /// images with .cam files, or a JSON list.
+    /// Cameras: a COLMAP sparse model folder, a Middlebury *_par.txt, a folder of images with
+    /// .cam files, or a JSON list.
     pub cameras: Option<PathBuf>,
     /// Output folder.
     #[arg(short, long)]

@@ -24,6 +24,7 @@
 //!   image paths relative to the JSON file; `width`/`height` must match the image.
 
 use super::colmap::{images_file, is_colmap_model, read_colmap};
+use super::distortion::LensDistortion;
 use super::error::TextureError;
 use crate::render::Camera;
 use serde::{Deserialize, Serialize};
@@ -38,6 +39,9 @@ pub struct ViewSpec {
     pub image_path: PathBuf,
     /// The camera; its `width`/`height` are the image size the calibration is for.
     pub camera: Camera,
+    /// The lens distortion of the photo, when it has one (COLMAP's radial and OpenCV
+    /// models): [`super::views::ViewImage::load`] undistorts the image to `camera`.
+    pub distortion: Option<LensDistortion>,
 }
 
 /// One entry of the JSON camera list (see the module doc).
@@ -240,6 +244,7 @@ pub fn read_middlebury(path: &Path) -> Result<Vec<ViewSpec>, TextureError> {
             name,
             image_path,
             camera,
+            distortion: None,
         });
     }
     if views.len() != count {
@@ -344,6 +349,7 @@ fn read_cam_file(cam: &Path, image: &Path) -> Result<ViewSpec, TextureError> {
         name,
         image_path: image.to_path_buf(),
         camera,
+        distortion: None,
     })
 }
 
@@ -393,6 +399,7 @@ pub fn read_json(path: &Path) -> Result<Vec<ViewSpec>, TextureError> {
                 name: j.name,
                 image_path,
                 camera,
+                distortion: None,
             })
         })
         .collect()

@@ -3,11 +3,13 @@
 //! `images.bin` (COLMAP's default output), read into [`ViewSpec`]s.
 //!
 //! - Cameras: `CAMERA_ID MODEL WIDTH HEIGHT PARAMS…`. `SIMPLE_PINHOLE` (f, cx, cy) and
-//!   `PINHOLE` (fx, fy, cx, cy) are read as they are; `SIMPLE_RADIAL`, `RADIAL`, `OPENCV` and
-//!   `FULL_OPENCV` only with every distortion coefficient 0. Other models, and distortion, are
-//!   errors: texturing needs undistorted images, which `colmap image_undistorter` writes with
-//!   `PINHOLE` cameras (its `dense/sparse` folder, images in `dense/images`). COLMAP puts the
-//!   centre of the first pixel at (0.5, 0.5); ours is at (0, 0), so cx and cy lose ½.
+//!   `PINHOLE` (fx, fy, cx, cy) are pinholes; `SIMPLE_RADIAL`, `RADIAL`, `OPENCV` and
+//!   `FULL_OPENCV` add lens distortion, which the views carry
+//!   ([`super::distortion::LensDistortion`]) and their images are undistorted by when loaded,
+//!   so a reconstruction's own `sparse/0` with the original photos can be used as it is.
+//!   Fisheye and FOV models are errors (undistort with `colmap image_undistorter`, which
+//!   writes `PINHOLE` cameras). COLMAP puts the centre of the first pixel at (0.5, 0.5);
+//!   ours is at (0, 0), so cx and cy lose ½.
 //! - Images: `IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME`, then a line of 2D points (maybe
 //!   empty), for every registered image. The quaternion (normalised here) and t give the
 //!   world-to-camera transform x_cam = R X + t, the convention of [`Camera`] (x right, y down,
@@ -21,6 +23,7 @@
 //! counts as u64, ids as u32, numbers as f64, names NUL-terminated).
 
 use super::cameras::ViewSpec;
+use super::distortion::LensDistortion;
 use super::error::TextureError;
 use crate::render::Camera;
 use std::path::{Path, PathBuf};
@@ -153,6 +156,7 @@ struct PinholeCamera {
     fy: f64,
     cx: f64,
     cy: f64,
+    distortion: LensDistortion,
 }
 
 /// One registered image of `images.*`.
@@ -221,14 +225,14 @@ fn pinhole(
     }
     let Some(first_distortion) = distortion else {
         return Err(format!(
-            "camera {id}: model {name} is not a pinhole camera; undistort the images first \
-             (colmap image_undistorter writes PINHOLE cameras)"
+            "camera {id}: model {name} is not supported (a fisheye or FOV lens); undistort \
+             the images first (colmap image_undistorter writes PINHOLE cameras)"
         ));
     };
-    if let Some(k) = params[first_distortion..].iter().find(|&&k| k != 0.0) {
+    let distortion = lens(name, params);
+    if !distortion.is_finite() {
         return Err(format!(
-            "camera {id}: {name} with distortion ({k}) is not supported; undistort the images \
-             first (colmap image_undistorter writes PINHOLE cameras)"
+            "camera {id}: {name} has a distortion coefficient that is not finite"
         ));
     }
     let (fx, fy, c) = match first_distortion {
@@ -243,7 +247,20 @@ fn pinhole(
         fy,
         cx: params[c],
         cy: params[c + 1],
+        distortion,
     })
+}
+
+/// The distortion coefficients of a pinhole-based model's `params` (COLMAP's order).
+fn lens(name: &str, p: &[f64]) -> LensDistortion {
+    let (k, t) = match name {
+        "SIMPLE_RADIAL" => ([p[3], 0.0, 0.0, 0.0, 0.0, 0.0], [0.0; 2]),
+        "RADIAL" => ([p[3], p[4], 0.0, 0.0, 0.0, 0.0], [0.0; 2]),
+        "OPENCV" => ([p[4], p[5], 0.0, 0.0, 0.0, 0.0], [p[6], p[7]]),
+        "FULL_OPENCV" => ([p[4], p[5], p[8], p[9], p[10], p[11]], [p[6], p[7]]),
+        _ => ([0.0; 6], [0.0; 2]),
+    };
+    LensDistortion { k, p: t }
 }
 
 fn model_by_name(name: &str) -> Option<Model> {
@@ -590,12 +607,14 @@ fn view(
         [0.0, camera.fy, camera.cy - 0.5],
         [0.0, 0.0, 1.0],
     ];
+    let distortion = Some(camera.distortion).filter(|d| !d.is_zero());
     let camera = Camera::from_krt(k, rotation, image.translation, size.0, size.1)
         .map_err(|e| in_cameras_file(TextureError::camera(&name, e)))?;
     Ok(ViewSpec {
         name,
         image_path,
         camera,
+        distortion,
     })
 }
 

@@ -17,6 +17,7 @@ pub mod atlas;
 pub mod cameras;
 pub mod colmap;
 pub mod consistency;
+pub mod distortion;
 pub mod error;
 pub mod exposure;
 pub mod image_file;

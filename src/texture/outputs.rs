@@ -155,6 +155,7 @@ pub fn scene_view_files(
             name: name.clone(),
             image_path: dir.join(&name),
             camera: *cam,
+            distortion: None,
         });
     }
     files.push(("cameras.json".into(), encode_json(&specs, dir).into_bytes()));

@@ -87,8 +87,9 @@ impl ViewImage {
         out
     }
 
-    /// Reads the image of `view` (PNG, JPEG or OpenEXR; [`ViewImage::read`]) and checks its
-    /// size against the camera's. Errors: [`TextureError::Image`] for a missing, undecodable
+    /// Reads the image of `view` (PNG, JPEG or OpenEXR; [`ViewImage::read`]), checks its
+    /// size against the camera's and undistorts it when the view has a lens distortion
+    /// ([`super::distortion::undistort`]). Errors: [`TextureError::Image`] for a missing, undecodable
     /// or truncated file, or one whose pixels are all NaN, infinite or masked,
     /// [`TextureError::View`] (field `size`) for a size other than the camera's.
     /// Cost: O(pixels).
@@ -120,6 +121,10 @@ impl ViewImage {
             )));
         }
         img.check_size(view)?;
+        let img = match &view.distortion {
+            Some(lens) => super::distortion::undistort(&img, &view.camera, lens),
+            None => img,
+        };
         let warning = (bad > 0).then(|| {
             format!(
                 "view '{}': image {}: {bad} of {n} pixels are NaN or infinite; they are \
@@ -505,6 +510,7 @@ mod tests {
             name: "v".into(),
             image_path: path.clone(),
             camera,
+            distortion: None,
         };
         let (read, warning) = ViewImage::load_with_warning(&view).expect("loads");
         let mut valid = [true; 8];
@@ -598,6 +604,7 @@ mod tests {
             name: "v.exr".into(),
             image_path: path,
             camera: Camera::from_krt(k, id, [0.0, 0.0, 4.0], 3, 2).expect("valid camera"),
+            distortion: None,
         };
         assert_eq!(ViewImage::load(&view).expect("loads"), image);
         let wrong = ViewSpec {
