@@ -1293,3 +1293,43 @@ fn colmap_views_with_lens_distortion_are_undistorted() {
         );
     }
 }
+
+/// An image name in `images.bin` that is not UTF-8 still finds its file (Unix file names are
+/// bytes); the view's name shows it lossily.
+#[cfg(unix)]
+#[test]
+fn colmap_binary_names_that_are_not_utf8_find_their_files() {
+    use std::os::unix::ffi::OsStrExt;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (sparse, images) = (dir.path().join("sparse"), dir.path().join("images"));
+    std::fs::create_dir_all(&sparse).unwrap();
+    std::fs::create_dir_all(&images).unwrap();
+    let name: &[u8] = b"v\xff.png";
+    std::fs::write(
+        images.join(std::ffi::OsStr::from_bytes(name)),
+        fixture_png_bytes(),
+    )
+    .unwrap();
+    let mut cameras = 1u64.to_le_bytes().to_vec();
+    cameras.extend(1u32.to_le_bytes());
+    cameras.extend(1i32.to_le_bytes());
+    cameras.extend(8u64.to_le_bytes());
+    cameras.extend(6u64.to_le_bytes());
+    [5.0f64, 5.0, 4.0, 3.0]
+        .iter()
+        .for_each(|p| cameras.extend(p.to_le_bytes()));
+    let mut image = 1u64.to_le_bytes().to_vec();
+    image.extend(1u32.to_le_bytes());
+    [1.0f64, 0.0, 0.0, 0.0, 0.0, 0.0, 4.0]
+        .iter()
+        .for_each(|x| image.extend(x.to_le_bytes()));
+    image.extend(1u32.to_le_bytes());
+    image.extend(name);
+    image.push(0);
+    image.extend(0u64.to_le_bytes());
+    std::fs::write(sparse.join("cameras.bin"), cameras).unwrap();
+    std::fs::write(sparse.join("images.bin"), image).unwrap();
+    let views = read_views(&sparse).expect("reads");
+    assert_eq!(views[0].name, "v\u{fffd}.png");
+    assert!(views[0].image_path.is_file());
+}

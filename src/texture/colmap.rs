@@ -100,7 +100,7 @@ pub fn read_colmap(dir: &Path) -> Result<Vec<ViewSpec>, TextureError> {
     let Some(first) = images.first() else {
         return Ok(Vec::new());
     };
-    let folder = image_folder(dir, &first.name)?;
+    let folder = image_folder(dir, &first.file)?;
     images
         .iter()
         .map(|image| view(image, &cameras, &folder, dir))
@@ -167,7 +167,11 @@ struct RegisteredImage {
     quaternion: [f64; 4],
     translation: [f64; 3],
     camera: u32,
+    /// The view's name (lossy UTF-8).
     name: String,
+    /// The image file, relative to the image folder: the name's bytes as they are on Unix, so
+    /// that a name that is not UTF-8 still finds its file.
+    file: PathBuf,
 }
 
 /// A COLMAP camera model.
@@ -393,6 +397,7 @@ fn parse_image_line(path: &Path, line: usize, l: &str) -> Result<RegisteredImage
         camera: number(path, line, "CAMERA_ID", f[8])?,
         // COLMAP reads the name up to the next space.
         name: f[9].to_string(),
+        file: PathBuf::from(f[9]),
     })
 }
 
@@ -448,14 +453,19 @@ impl Bytes<'_> {
         let b = self.take(8, record)?;
         Ok(f64::from_le_bytes(b.try_into().unwrap_or([0; 8])))
     }
-    fn name(&mut self, record: &str) -> Result<String, TextureError> {
+    /// A NUL-terminated name, as (lossy UTF-8 text, file path of its bytes).
+    fn name(&mut self, record: &str) -> Result<(String, PathBuf), TextureError> {
         let rest = &self.data[self.at.min(self.data.len())..];
         let Some(len) = rest.iter().position(|&b| b == 0) else {
             return Err(self.invalid(record, "name without its terminating NUL"));
         };
-        let name = String::from_utf8_lossy(&rest[..len]).into_owned();
+        let bytes = &rest[..len];
+        let name = String::from_utf8_lossy(bytes).into_owned();
         self.at += len + 1;
-        Ok(name)
+        Ok((
+            name.clone(),
+            path_of_bytes(bytes).unwrap_or_else(|| PathBuf::from(name)),
+        ))
     }
     /// A count of records that each take at least `min_size` bytes, checked against what is
     /// left of the file (so a corrupt count cannot ask for a huge allocation).
@@ -524,7 +534,7 @@ fn parse_images_binary(path: &Path, data: &[u8]) -> Result<Vec<RegisteredImage>,
             *x = b.f64(&record)?;
         }
         let camera = b.i32(&record)? as u32;
-        let name = b.name(&record)?;
+        let (name, file) = b.name(&record)?;
         let points = b.count(&record, 24)?;
         b.take(points * 24, &record)?;
         images.push(RegisteredImage {
@@ -533,14 +543,28 @@ fn parse_images_binary(path: &Path, data: &[u8]) -> Result<Vec<RegisteredImage>,
             translation: [v[4], v[5], v[6]],
             camera,
             name,
+            file,
         });
     }
     b.finish()?;
     Ok(images)
 }
 
+/// The path made of `bytes` as they are (Unix file names are bytes); `None` elsewhere.
+#[cfg(unix)]
+fn path_of_bytes(bytes: &[u8]) -> Option<PathBuf> {
+    use std::os::unix::ffi::OsStrExt;
+    Some(PathBuf::from(std::ffi::OsStr::from_bytes(bytes)))
+}
+
+/// The path made of `bytes` as they are (Unix file names are bytes); `None` elsewhere.
+#[cfg(not(unix))]
+fn path_of_bytes(_bytes: &[u8]) -> Option<PathBuf> {
+    None
+}
+
 /// The folder that holds the first view's image (module doc for the order searched).
-fn image_folder(dir: &Path, first: &str) -> Result<PathBuf, TextureError> {
+fn image_folder(dir: &Path, first: &Path) -> Result<PathBuf, TextureError> {
     let parent = dir.parent().unwrap_or(Path::new("."));
     let grandparent = parent.parent().unwrap_or(Path::new("."));
     let candidates = [
@@ -556,8 +580,9 @@ fn image_folder(dir: &Path, first: &str) -> Result<PathBuf, TextureError> {
         .ok_or_else(|| {
             let tried: Vec<String> = candidates.iter().map(|c| c.display().to_string()).collect();
             TextureError::Invalid(format!(
-                "{}: the image {first} of the first view is in none of {}",
+                "{}: the image {} of the first view is in none of {}",
                 dir.display(),
+                first.display(),
                 tried.join(", ")
             ))
         })
@@ -589,7 +614,7 @@ fn view(
         let q = image.quaternion;
         TextureError::view(&name, "QW QX QY QZ", format!("{q:?} is not a rotation"))
     })?;
-    let image_path = folder.join(&image.name);
+    let image_path = folder.join(&image.file);
     let size = image_size(&name, &image_path, folder)?;
     let in_cameras_file = |e: TextureError| TextureError::InCameraFile {
         path: cameras_file(dir),
