@@ -211,54 +211,13 @@ impl Layout {
             Some(m) => m.of_face.clone(),
             None => vec![0; n_faces],
         };
-        let base = |k: u32| materials.map(|m| (k, m.names[k as usize].as_str()));
-        let tiled = (0..n_faces).any(|f| face_tile(uvs, f).is_some_and(|t| t != 1001));
         let mut names = Names::default();
-        let mut pages = Vec::new();
-        if !tiled {
-            // Faces that the unit square's atlas shows at least in part; the others (all
-            // their UVs outside it) are left to `untextured`.
-            let mut by_material = vec![Vec::new(); materials.map_or(1, |m| m.names.len())];
-            for (f, &k) in class.iter().enumerate() {
-                if meets_unit_square(uvs, f) {
-                    by_material[k as usize].push(f);
-                }
-            }
-            for (k, faces) in by_material.into_iter().enumerate() {
-                if faces.is_empty() {
-                    continue;
-                }
-                let (file_stem, material) = match base(k as u32) {
-                    None => ("texture_atlas".to_string(), "stitched".to_string()),
-                    Some((k, name)) => (format!("texture_atlas.m{k}"), name.to_string()),
-                };
-                pages.push(Page {
-                    faces,
-                    tile: None,
-                    file_stem,
-                    material: names.unique(material),
-                });
-            }
+        let tiled = (0..n_faces).any(|f| face_tile(uvs, f).is_some_and(|t| t != 1001));
+        let pages = if tiled {
+            tiled_pages(mesh, uvs, materials, &class, &mut names)
         } else {
-            for (k, t) in tile_faces_by_class(mesh, uvs, &class) {
-                let (file_stem, material) = match base(k) {
-                    None => (
-                        format!("texture_atlas.{}", t.tile),
-                        format!("tile{}", t.tile),
-                    ),
-                    Some((k, name)) => (
-                        format!("texture_atlas.m{k}.{}", t.tile),
-                        format!("{name}_{}", t.tile),
-                    ),
-                };
-                pages.push(Page {
-                    faces: t.faces,
-                    tile: Some(t.tile),
-                    file_stem,
-                    material: names.unique(material),
-                });
-            }
-        }
+            unit_square_pages(uvs, materials, &class, &mut names)
+        };
         let mut of_face = vec![u32::MAX; n_faces];
         for (p, page) in pages.iter().enumerate() {
             page.faces.iter().for_each(|&f| of_face[f] = p as u32);
@@ -282,6 +241,70 @@ impl Layout {
         let pages = self.pages.iter().map(|p| p.material.clone());
         pages.chain(self.untextured.clone()).collect()
     }
+}
+
+/// One page per material (one in all without materials) of the faces that the unit square's
+/// atlas shows at least in part; the others (all their UVs outside it) are left out.
+fn unit_square_pages(
+    uvs: &[[f64; 2]],
+    materials: Option<&FaceMaterials>,
+    class: &[u32],
+    names: &mut Names,
+) -> Vec<Page> {
+    let mut by_material = vec![Vec::new(); materials.map_or(1, |m| m.names.len())];
+    for (f, &k) in class.iter().enumerate() {
+        if meets_unit_square(uvs, f) {
+            by_material[k as usize].push(f);
+        }
+    }
+    let mut pages = Vec::new();
+    for (k, faces) in by_material.into_iter().enumerate() {
+        if faces.is_empty() {
+            continue;
+        }
+        let (file_stem, material) = match materials {
+            None => ("texture_atlas".to_string(), "stitched".to_string()),
+            Some(m) => (format!("texture_atlas.m{k}"), m.names[k].clone()),
+        };
+        pages.push(Page {
+            faces,
+            tile: None,
+            file_stem,
+            material: names.unique(material),
+        });
+    }
+    pages
+}
+
+/// One page per material and UDIM tile; faces of no tile are left out.
+fn tiled_pages(
+    mesh: &TriMesh,
+    uvs: &[[f64; 2]],
+    materials: Option<&FaceMaterials>,
+    class: &[u32],
+    names: &mut Names,
+) -> Vec<Page> {
+    tile_faces_by_class(mesh, uvs, class)
+        .into_iter()
+        .map(|(k, t)| {
+            let (file_stem, material) = match materials {
+                None => (
+                    format!("texture_atlas.{}", t.tile),
+                    format!("tile{}", t.tile),
+                ),
+                Some(m) => (
+                    format!("texture_atlas.m{k}.{}", t.tile),
+                    format!("{}_{}", m.names[k as usize], t.tile),
+                ),
+            };
+            Page {
+                faces: t.faces,
+                tile: Some(t.tile),
+                file_stem,
+                material: names.unique(material),
+            }
+        })
+        .collect()
 }
 
 /// Material names handed out so far, kept distinct.
