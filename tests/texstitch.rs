@@ -1132,20 +1132,24 @@ fn colmap_models_with_fisheye_lenses_or_missing_parts_are_refused() {
         "{e}"
     );
     // SIMPLE_PINHOLE (3 parameters) with 4 written: the last 8 bytes are left over.
-    let mut long = 1u64.to_le_bytes().to_vec();
-    long.extend(1i32.to_le_bytes());
-    long.extend(0i32.to_le_bytes());
-    long.extend(8u64.to_le_bytes());
-    long.extend(6u64.to_le_bytes());
-    [5.0f64, 5.0, 4.0, 3.0]
-        .iter()
-        .for_each(|p| long.extend(p.to_le_bytes()));
+    let long = one_camera_bin(0, &[5.0, 5.0, 4.0, 3.0]);
     std::fs::write(sparse.join("cameras.bin"), &long).unwrap();
     let e = read_views(&sparse).expect_err("trailing bytes").to_string();
     assert!(
         e.contains("cameras.bin: 8 bytes after the last record (byte 56 of 64)"),
         "{e}"
     );
+}
+
+/// A `cameras.bin` of one 8 × 6 camera, id 1, of COLMAP model `model_id` with `params`.
+fn one_camera_bin(model_id: i32, params: &[f64]) -> Vec<u8> {
+    let mut bytes = 1u64.to_le_bytes().to_vec();
+    bytes.extend(1u32.to_le_bytes());
+    bytes.extend(model_id.to_le_bytes());
+    bytes.extend(8u64.to_le_bytes());
+    bytes.extend(6u64.to_le_bytes());
+    params.iter().for_each(|p| bytes.extend(p.to_le_bytes()));
+    bytes
 }
 
 fn fixture_png_bytes() -> Vec<u8> {
@@ -1310,14 +1314,7 @@ fn colmap_binary_names_that_are_not_utf8_find_their_files() {
         fixture_png_bytes(),
     )
     .unwrap();
-    let mut cameras = 1u64.to_le_bytes().to_vec();
-    cameras.extend(1u32.to_le_bytes());
-    cameras.extend(1i32.to_le_bytes());
-    cameras.extend(8u64.to_le_bytes());
-    cameras.extend(6u64.to_le_bytes());
-    [5.0f64, 5.0, 4.0, 3.0]
-        .iter()
-        .for_each(|p| cameras.extend(p.to_le_bytes()));
+    let cameras = one_camera_bin(1, &[5.0, 5.0, 4.0, 3.0]);
     let mut image = 1u64.to_le_bytes().to_vec();
     image.extend(1u32.to_le_bytes());
     [1.0f64, 0.0, 0.0, 0.0, 0.0, 0.0, 4.0]
