@@ -975,6 +975,7 @@ fn colmap_models_read_as_the_views_they_describe() {
     write_ply(&d.join("mesh.ply"), &scene.mesh, &Attributes::default()).expect("writes");
     let (code, e) = texstitch_in(d, &["mesh.ply", "sparse_bin", "-o", "out", "-M", "10"]);
     assert_eq!(code, Some(0), "{e}");
+    assert!(e.contains("texstitch: 5 views from sparse_bin\n"), "{e}");
     assert!(d.join("out/texture.ply").is_file());
     for model in ["sparse", "sparse_bin"] {
         let views = read_views(&d.join(model)).unwrap_or_else(|e| panic!("{model}: {e}"));

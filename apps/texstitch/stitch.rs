@@ -27,6 +27,16 @@ pub(crate) fn load_views(
     timings: &mut Timings,
 ) -> Result<(Vec<ViewSpec>, Vec<ViewImage>, Vec<usize>)> {
     let views = timings.time("cameras", || read_views(path))?;
+    let distorted = views.iter().filter(|v| v.distortion.is_some()).count();
+    let lens = match distorted {
+        0 => String::new(),
+        n => format!(", {n} with lens distortion (their photos are undistorted)"),
+    };
+    note!(
+        "texstitch: {} views from {}{lens}",
+        views.len(),
+        path.display()
+    );
     for name in exclude {
         if !views.iter().any(|v| &v.name == name) {
             bail!("--exclude: no view named '{name}' in {}", path.display());
