@@ -1331,3 +1331,16 @@ fn colmap_binary_names_that_are_not_utf8_find_their_files() {
     assert_eq!(views[0].name, "v\u{fffd}.png");
     assert!(views[0].image_path.is_file());
 }
+
+/// A UTF-8 byte-order mark before a camera file (JSON here; COLMAP, Middlebury and `.cam`
+/// files share the reader) is skipped, not read as part of the first line.
+#[test]
+fn camera_files_with_a_byte_order_mark_read() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    fixture(dir.path());
+    let json = format!("\u{feff}{}", json_camera("a.png", 64, ID, "[0, 0, 4]"));
+    std::fs::write(dir.path().join("c.json"), json).unwrap();
+    let views = read_views(&dir.path().join("c.json")).expect("reads");
+    assert_eq!(views.len(), 1);
+    assert_eq!(views[0].camera.translation, [0.0, 0.0, 4.0]);
+}

@@ -164,13 +164,19 @@ fn read_checked_views(path: &Path) -> Result<Vec<ViewSpec>, TextureError> {
     Ok(views)
 }
 
-fn read_text(path: &Path) -> Result<String, TextureError> {
-    std::fs::read_to_string(path)
-        .map_err(|source| TextureError::Io(crate::FileError::new(path.to_path_buf(), source)))
+/// The text of camera file `path`, without a leading UTF-8 byte-order mark (some editors
+/// write one; it is not part of the first line).
+pub(super) fn read_text(path: &Path) -> Result<String, TextureError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|source| TextureError::Io(crate::FileError::new(path.to_path_buf(), source)))?;
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_string(),
+        None => text,
+    })
 }
 
 /// Image size from the file header; errors name the view.
-fn image_size(view: &str, path: &Path) -> Result<(u32, u32), TextureError> {
+pub(super) fn image_size(view: &str, path: &Path) -> Result<(u32, u32), TextureError> {
     if !path.is_file() {
         return Err(TextureError::Image {
             view: view.to_string(),

@@ -22,7 +22,7 @@
 //! Binary files follow COLMAP's `WriteCamerasBinary` / `WriteImagesBinary` (little-endian
 //! counts as u64, ids as u32, numbers as f64, names NUL-terminated).
 
-use super::cameras::ViewSpec;
+use super::cameras::{image_size, read_text, ViewSpec};
 use super::distortion::LensDistortion;
 use super::error::TextureError;
 use crate::render::Camera;
@@ -80,14 +80,20 @@ fn cameras_file(dir: &Path) -> PathBuf {
 
 /// Reads the views of the COLMAP model in `dir` (module doc): text files when present, else
 /// binary. Errors: [`TextureError::Parse`] naming the file and line (text) or record
-/// (binary), a camera model that is not a pinhole or has distortion, an image whose size is
-/// not its camera's, an image that is in none of the folders searched. Cost: O(file size)
+/// (binary), a fisheye or FOV camera model, repeated ids, half a model, an image whose size
+/// is not its camera's, an image that is in none of the folders searched. Cost: O(file size)
 /// plus reading each image header.
 pub fn read_colmap(dir: &Path) -> Result<Vec<ViewSpec>, TextureError> {
     let (cameras, mut images) = match model_format(dir) {
         Some(ModelFormat::Text) => (
-            parse_cameras_text(&dir.join("cameras.txt"), &read_text(dir, "cameras.txt")?)?,
-            parse_images_text(&dir.join("images.txt"), &read_text(dir, "images.txt")?)?,
+            parse_cameras_text(
+                &dir.join("cameras.txt"),
+                &read_text(&dir.join("cameras.txt"))?,
+            )?,
+            parse_images_text(
+                &dir.join("images.txt"),
+                &read_text(&dir.join("images.txt"))?,
+            )?,
         ),
         Some(ModelFormat::Binary) => (
             parse_cameras_binary(&dir.join("cameras.bin"), &read_bytes(dir, "cameras.bin")?)?,
@@ -275,17 +281,6 @@ fn model_by_id(id: i32) -> Option<Model> {
     MODELS.iter().copied().find(|m| m.id == id)
 }
 
-fn read_text(dir: &Path, name: &str) -> Result<String, TextureError> {
-    let path = dir.join(name);
-    let text = std::fs::read_to_string(&path)
-        .map_err(|source| TextureError::Io(crate::FileError::new(path, source)))?;
-    // A UTF-8 byte-order mark (some editors write one) is not part of the first line.
-    Ok(text
-        .strip_prefix('\u{feff}')
-        .map(str::to_string)
-        .unwrap_or(text))
-}
-
 fn read_bytes(dir: &Path, name: &str) -> Result<Vec<u8>, TextureError> {
     let path = dir.join(name);
     std::fs::read(&path).map_err(|source| TextureError::Io(crate::FileError::new(path, source)))
@@ -445,6 +440,10 @@ impl Bytes<'_> {
         let b = self.take(8, record)?;
         Ok(u64::from_le_bytes(b.try_into().unwrap_or([0; 8])))
     }
+    fn u32(&mut self, record: &str) -> Result<u32, TextureError> {
+        let b = self.take(4, record)?;
+        Ok(u32::from_le_bytes(b.try_into().unwrap_or([0; 4])))
+    }
     fn i32(&mut self, record: &str) -> Result<i32, TextureError> {
         let b = self.take(4, record)?;
         Ok(i32::from_le_bytes(b.try_into().unwrap_or([0; 4])))
@@ -503,7 +502,7 @@ fn parse_cameras_binary(path: &Path, data: &[u8]) -> Result<Vec<PinholeCamera>, 
     let mut cameras = Vec::with_capacity(n);
     for k in 0..n {
         let record = format!("camera record {k}");
-        let id = b.i32(&record)? as u32;
+        let id = b.u32(&record)?;
         let model_id = b.i32(&record)?;
         let model = model_by_id(model_id)
             .ok_or_else(|| b.invalid(&record, &format!("unknown camera model {model_id}")))?;
@@ -528,12 +527,12 @@ fn parse_images_binary(path: &Path, data: &[u8]) -> Result<Vec<RegisteredImage>,
     let mut images = Vec::with_capacity(n);
     for k in 0..n {
         let record = format!("image record {k}");
-        let id = b.i32(&record)? as u32;
+        let id = b.u32(&record)?;
         let mut v = [0.0; 7];
         for x in &mut v {
             *x = b.f64(&record)?;
         }
-        let camera = b.i32(&record)? as u32;
+        let camera = b.u32(&record)?;
         let (name, file) = b.name(&record)?;
         let points = b.count(&record, 24)?;
         b.take(points * 24, &record)?;
@@ -615,7 +614,7 @@ fn view(
         TextureError::view(&name, "QW QX QY QZ", format!("{q:?} is not a rotation"))
     })?;
     let image_path = folder.join(&image.file);
-    let size = image_size(&name, &image_path, folder)?;
+    let size = image_size_in(&name, &image_path, folder)?;
     let in_cameras_file = |e: TextureError| TextureError::InCameraFile {
         path: cameras_file(dir),
         source: Box::new(e),
@@ -643,21 +642,20 @@ fn view(
     })
 }
 
-/// The size of the image at `path`; a missing one says that the folder was chosen by the
-/// first view's image.
-fn image_size(view: &str, path: &Path, folder: &Path) -> Result<(u32, u32), TextureError> {
-    let error = |message: String| TextureError::Image {
+/// The size of the image at `path` ([`image_size`]); a missing one says that the folder was
+/// chosen by the first view's image.
+fn image_size_in(view: &str, path: &Path, folder: &Path) -> Result<(u32, u32), TextureError> {
+    if path.is_file() {
+        return image_size(view, path);
+    }
+    Err(TextureError::Image {
         view: view.to_string(),
         path: path.to_path_buf(),
-        message,
-    };
-    if !path.is_file() {
-        return Err(error(format!(
+        message: format!(
             "missing (images are read from {}, the folder that holds the first view's image)",
             folder.display()
-        )));
-    }
-    image::image_dimensions(path).map_err(|e| error(e.to_string()))
+        ),
+    })
 }
 
 /// The rotation matrix of quaternion (w, x, y, z), normalised; `None` when it is zero or not
