@@ -9,9 +9,10 @@ use meshpatch::mesh::io::read_mesh;
 use meshpatch::synthesis::database::corner_uvs;
 use meshpatch::texture::cameras::{check_in_front, in_camera_file};
 use meshpatch::texture::outputs::stitch_files as output_files;
-use meshpatch::texture::outputs::{AtlasFormat, OutputInputs};
+use meshpatch::texture::outputs::OutputInputs;
 use meshpatch::texture::report::{report_json, score_methods, scores_table};
 use meshpatch::texture::synthetic::builtin_scene;
+use meshpatch::texture::textured::AtlasFormat;
 use meshpatch::texture::{
     prepare, read_views, Method, PipelineOptions, Prepared, ViewImage, ViewSpec,
 };

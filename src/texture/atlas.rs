@@ -10,29 +10,6 @@ use crate::error::MeshError;
 use crate::TriMesh;
 use rayon::prelude::*;
 
-/// Bakes `colors` (#V, RGB 0..=1) of `mesh` into a `size` × `size` image through `corner_uvs`
-/// (3·#F, OBJ convention: v up, image row 0 at v = 1), then dilates the charts by `gutter`
-/// pixels; pixels still empty are black. Returns the image and the number of pixels the faces
-/// cover. Errors: [`MeshError::Invalid`] for UVs or colours of the wrong length or `size == 0`.
-/// Cost: O(#F + covered pixels + gutter · size²).
-pub fn bake_atlas(
-    mesh: &TriMesh,
-    corner_uvs: &[[f64; 2]],
-    colors: &[[f32; 3]],
-    size: u32,
-    gutter: u32,
-) -> Result<(ViewImage, usize), MeshError> {
-    let faces: Vec<usize> = (0..mesh.n_faces()).collect();
-    let page = AtlasPage {
-        faces: &faces,
-        origin: [0.0, 0.0],
-    };
-    let mut baked = bake_atlas_pages(mesh, corner_uvs, colors, size, gutter, &[page])?;
-    baked
-        .pop()
-        .ok_or_else(|| MeshError::Invalid("no atlas page baked".into()))
-}
-
 /// The faces of one atlas image and where its unit square lies in UV space.
 #[derive(Debug, Clone, Copy)]
 pub struct AtlasPage<'a> {
@@ -42,9 +19,13 @@ pub struct AtlasPage<'a> {
     pub origin: [f64; 2],
 }
 
-/// One atlas image per page, as (image, covered pixels), each baked as by [`bake_atlas`]
-/// from the page's faces with UVs relative to its origin. Errors: as [`bake_atlas`], and a
-/// face index out of range. Cost: that of [`bake_atlas`] per page, pages in parallel.
+/// One atlas image per page, as (image, pixels the faces cover): `colors` (#V, RGB 0..=1) of
+/// the page's faces baked into a `size` × `size` image through `corner_uvs` (3·#F, OBJ
+/// convention: v up, image row 0 at v = 1) taken relative to the page's origin, then the
+/// charts dilated by `gutter` pixels; pixels still empty are black. Errors:
+/// [`MeshError::Invalid`] for UVs or colours of the wrong length, `size == 0`, a face index
+/// out of range. Cost: O(page faces + covered pixels + gutter · size²) per page, pages in
+/// parallel.
 pub fn bake_atlas_pages(
     mesh: &TriMesh,
     corner_uvs: &[[f64; 2]],
@@ -210,6 +191,23 @@ fn dilate(s: usize, pixels: &mut [[f32; 3]], filled: &mut [bool]) {
 mod tests {
     use super::*;
     use crate::mesh::udim::{tile_faces, tile_origin};
+
+    /// All faces of `mesh` on one page at the origin.
+    fn bake_atlas(
+        mesh: &TriMesh,
+        uvs: &[[f64; 2]],
+        colors: &[[f32; 3]],
+        size: u32,
+        gutter: u32,
+    ) -> Result<(ViewImage, usize), MeshError> {
+        let faces: Vec<usize> = (0..mesh.n_faces()).collect();
+        let page = AtlasPage {
+            faces: &faces,
+            origin: [0.0, 0.0],
+        };
+        let mut baked = bake_atlas_pages(mesh, uvs, colors, size, gutter, &[page])?;
+        Ok(baked.remove(0))
+    }
 
     #[test]
     fn bakes_a_constant_triangle_and_grows_a_gutter() {

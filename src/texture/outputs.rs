@@ -11,7 +11,7 @@ use super::metrics::{psnr, render_colors};
 use super::pipeline::Prepared;
 use super::stitch::Stitched;
 use super::synthetic::SyntheticScene;
-use super::textured::textured_files;
+use super::textured::{textured_files, AtlasFormat};
 use super::views::ViewImage;
 use crate::mesh::io::encode_ply;
 use crate::mesh::{Attributes, FaceMaterials};
@@ -21,8 +21,6 @@ use std::path::Path;
 
 /// An output file: its name inside the output folder and its content.
 pub type OutputFile = (String, Vec<u8>);
-
-pub use super::textured::{AtlasFormat, ATLAS_GUTTER, ATLAS_SIZE};
 
 /// What the output files of a stitch are made from.
 #[derive(Debug, Clone, Copy)]
@@ -76,7 +74,7 @@ pub fn png_bytes(image: &image::RgbImage) -> Result<Vec<u8>, TextureError> {
 /// Every output file of a stitch but the report (see [`StitchFiles`]): the PLY with per-vertex
 /// colours in the input vertex order, an 800 × 400 shaded preview, the unshaded render from
 /// the chosen camera of patch 0, renders into `render_views`, and with UVs a 1024² atlas with
-/// an 8 px gutter (one per UDIM tile when the UVs leave the unit square) plus OBJ + MTL.
+/// an 8 px gutter (one per texture page and UDIM tile, [`super::textured`]) plus OBJ + MTL.
 /// Errors: encoding failures. Cost: one render per preview or view, O(#F + 1024²) per atlas.
 pub fn stitch_files(o: &OutputInputs) -> Result<StitchFiles, TextureError> {
     let mesh = o.mesh;

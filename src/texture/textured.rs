@@ -37,14 +37,6 @@ pub enum AtlasFormat {
 }
 
 impl AtlasFormat {
-    /// The atlas file name when one image serves the whole mesh.
-    pub fn file_name(self) -> &'static str {
-        match self {
-            AtlasFormat::Png => "texture_atlas.png",
-            AtlasFormat::Exr => "texture_atlas.exr",
-        }
-    }
-
     /// The file extension, without the dot.
     pub fn extension(self) -> &'static str {
         match self {
