@@ -24,7 +24,7 @@
 
 use super::assemble::{fan, fan_corners, finish, repeated_vertex, RawMesh};
 use super::atomic::write_atomic;
-use super::text::{lines, parse_error, parse_f64, parse_i64, show, tokens};
+use super::text::{lines, parse_error, parse_f64, parse_i64, printable_name, show, tokens};
 use crate::error::MeshError;
 use crate::mesh::{Attributes, FaceMaterials, LoadedMesh, TriMesh};
 use std::collections::HashMap;
@@ -464,28 +464,6 @@ impl<'p> ObjReader<'p> {
         }
         Ok(self.raw)
     }
-}
-
-/// `name` as printable text, whole (unlike [`show`], which cuts long tokens), and distinct
-/// names stay distinct: control and white-space characters become `\u{1b}`, `\u{a0}`, bytes
-/// that are not UTF-8 `\xff`, and a backslash `\\`.
-pub(crate) fn printable_name(name: &[u8]) -> String {
-    let mut out = String::with_capacity(name.len());
-    for chunk in name.utf8_chunks() {
-        for c in chunk.valid().chars() {
-            if c == '\\' {
-                out.push_str("\\\\");
-            } else if c.is_control() || c.is_whitespace() {
-                out.extend(c.escape_unicode());
-            } else {
-                out.push(c);
-            }
-        }
-        for b in chunk.invalid() {
-            let _ = write!(out, "\\x{b:02x}");
-        }
-    }
-    out
 }
 
 /// Encodes `mesh` and `attrs` as OBJ text: `v x y z [r g b]` per vertex; `vt` lines from

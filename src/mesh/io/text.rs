@@ -3,6 +3,7 @@
 //! numbers are parsed straight from the slices. (Infrastructure; no paper section.)
 
 use crate::error::MeshError;
+use std::fmt::Write as _;
 use std::path::Path;
 
 /// A cursor over whitespace-separated tokens that knows its 1-based line number.
@@ -122,6 +123,28 @@ pub(crate) fn parse_f64(tok: &[u8]) -> Option<f64> {
 /// Parses a decimal integer token with optional sign.
 pub(crate) fn parse_i64(tok: &[u8]) -> Option<i64> {
     std::str::from_utf8(tok).ok()?.parse().ok()
+}
+
+/// `name` as printable text, whole (unlike [`show`], which cuts long tokens), and distinct
+/// names stay distinct: control and white-space characters become `\u{1b}`, `\u{a0}`, bytes
+/// that are not UTF-8 `\xff`, and a backslash `\\`.
+pub(crate) fn printable_name(name: &[u8]) -> String {
+    let mut out = String::with_capacity(name.len());
+    for chunk in name.utf8_chunks() {
+        for c in chunk.valid().chars() {
+            if c == '\\' {
+                out.push_str("\\\\");
+            } else if c.is_control() || c.is_whitespace() {
+                out.extend(c.escape_unicode());
+            } else {
+                out.push(c);
+            }
+        }
+        for b in chunk.invalid() {
+            let _ = write!(out, "\\x{b:02x}");
+        }
+    }
+    out
 }
 
 /// A token for an error message: lossy UTF-8, cut to 40 characters, control characters
