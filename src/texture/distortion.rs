@@ -70,34 +70,30 @@ pub fn undistort(photo: &ViewImage, camera: &Camera, distortion: &LensDistortion
         let inside = (-0.5..w as f64 - 0.5).contains(&us) && (-0.5..h as f64 - 0.5).contains(&vs);
         inside.then_some((us, vs))
     };
-    let rows: Vec<(Vec<[f32; 3]>, Vec<bool>)> = (0..h)
-        .into_par_iter()
-        .map(|v| {
-            let mut pixels = Vec::with_capacity(w);
-            let mut valid = Vec::with_capacity(w);
+    if w == 0 || h == 0 {
+        return photo.clone();
+    }
+    let mut pixels = vec![[0.0f32; 3]; w * h];
+    let mut valid = vec![false; w * h];
+    pixels
+        .par_chunks_mut(w)
+        .zip(valid.par_chunks_mut(w))
+        .enumerate()
+        .for_each(|(v, (row, row_valid))| {
             for u in 0..w {
-                match source(u, v) {
-                    Some((us, vs)) => {
-                        let nearest =
-                            (vs.round() as usize).min(h - 1) * w + (us.round() as usize).min(w - 1);
-                        pixels.push(photo.bilinear(us, vs));
-                        valid.push(photo.is_valid(nearest, None));
-                    }
-                    None => {
-                        pixels.push([0.0; 3]);
-                        valid.push(false);
-                    }
+                if let Some((us, vs)) = source(u, v) {
+                    let nearest =
+                        (vs.round() as usize).min(h - 1) * w + (us.round() as usize).min(w - 1);
+                    row[u] = photo.bilinear(us, vs);
+                    row_valid[u] = photo.is_valid(nearest, None);
                 }
             }
-            (pixels, valid)
-        })
-        .collect();
-    let (pixels, valid): (Vec<_>, Vec<_>) = rows.into_iter().unzip();
+        });
     ViewImage {
         width: photo.width,
         height: photo.height,
-        pixels: pixels.concat(),
-        valid: Some(valid.concat()),
+        pixels,
+        valid: Some(valid),
     }
 }
 
