@@ -7,7 +7,9 @@
 //! coordinate axes (the principal axes of a coarse mesh with an asymmetric triangulation are
 //! tilted by its vertex areas). Each candidate is refined by an
 //! ICP-like loop: reflect every vertex, match it to its nearest vertex, keep the best-matching
-//! fraction of the pairs (robust trimming), and re-fit the plane to them in closed form. For
+//! fraction of the pairs (robust trimming), and re-fit the plane to them in closed form, until
+//! the plane stops moving or the trimmed error stops falling (a nearly symmetric scan has a
+//! flat valley of planes that the loop would otherwise slide along). For
 //! pairs (x_i, x_j) with midpoints m and differences v, the mirror error
 //! Σ w |R(x_i) − x_j|² equals Σ w (|v|² − (n·v)²) + 4 Σ w (n·m − d)², so the best plane has
 //! d = n·m̄ and n the eigenvector of the smallest eigenvalue of 4 Σ w (m − m̄)(m − m̄)ᵀ − Σ w v vᵀ.
@@ -195,7 +197,12 @@ fn principal_axes(mesh: &TriMesh, c: [f64; 3]) -> [[f64; 3]; 3] {
 }
 
 /// Refines `start` by trimmed ICP over the vertices `0, stride, 2·stride, …` (see the module
-/// doc). Stops when the plane moves less than 1e-12 (normal) and 1e-12 diagonals (offset).
+/// doc). Stops when the plane moves less than 1e-12 (normal) and 1e-12 diagonals (offset), or
+/// when the trimmed mirror error (the weighted mean of the kept pairs' squared distances, what
+/// each re-fit minimises) has not fallen by [`STALL_DECREASE`] below its best value in
+/// [`STALL_STEPS`] steps: on a shape that is only nearly symmetric the error has a flat valley
+/// that the plane keeps sliding along (the Lee Perry-Smith bust subdivided to 143k vertices:
+/// 1e-4 rad per full-resolution step for all 20 steps, the error within 0.1%).
 fn refine(
     mesh: &TriMesh,
     index: &PointIndex,
@@ -211,6 +218,7 @@ fn refine(
     let c = centroid(mesh);
     let keep = opts.keep_fraction.clamp(f64::MIN_POSITIVE, 1.0);
     let mut plane = start;
+    let mut stall = Stall::default();
     for _ in 0..opts.iterations {
         index.match_reflected_strided(
             positions,
@@ -229,18 +237,53 @@ fn refine(
             let w = if uniform { 1.0 } else { mesh.vertex_areas()[i] };
             let (xi, xj) = (positions[i], positions[ws.nearest[q] as usize]);
             sums.add(w, sub(xi, c), sub(xj, c));
+            sums.add_error(w, ws.distance[q]);
         }
+        let stalled = stall.stalled(sums.mean_error());
         let Some(next) = sums.best_plane(c, plane.normal) else {
             break;
         };
         let moved = norm(sub(next.normal, plane.normal));
         let shifted = (next.offset - plane.offset).abs();
         plane = next;
-        if moved <= 1e-12 && shifted <= 1e-12 * unit {
+        if stalled || (moved <= 1e-12 && shifted <= 1e-12 * unit) {
             break;
         }
     }
     plane
+}
+
+/// Relative decrease of the trimmed mirror error below its best value that counts as
+/// progress in [`refine`].
+pub const STALL_DECREASE: f64 = 1e-3;
+
+/// Steps without progress after which [`refine`] stops.
+pub const STALL_STEPS: usize = 3;
+
+/// The stall test of [`refine`]: the error of the last step that made progress, and the
+/// steps since.
+#[derive(Default)]
+struct Stall {
+    reference: Option<f64>,
+    steps: usize,
+}
+
+impl Stall {
+    /// Records this step's `error`; true once [`STALL_STEPS`] steps in a row have not brought
+    /// it [`STALL_DECREASE`] below the last step that did. A non-finite error never stalls.
+    fn stalled(&mut self, error: f64) -> bool {
+        if !error.is_finite() {
+            return false;
+        }
+        match self.reference {
+            Some(r) if error >= r * (1.0 - STALL_DECREASE) => self.steps += 1,
+            _ => {
+                self.reference = Some(error);
+                self.steps = 0;
+            }
+        }
+        self.steps >= STALL_STEPS
+    }
 }
 
 /// Ranking key of a candidate (smaller is better): whether most queried vertices are their own
@@ -286,12 +329,24 @@ fn quantile(values: &[f64], keep: f64, scratch: &mut Vec<f64>) -> f64 {
 #[derive(Default)]
 struct PairSums {
     weight: f64,
+    /// Σ w d² over the pairs, d = |R(x_i) − x_j| as matched.
+    error: f64,
     mid: [f64; 3],
     mid_mid: [[f64; 3]; 3],
     diff_diff: [[f64; 3]; 3],
 }
 
 impl PairSums {
+    /// Adds a pair's squared mirror distance `d` with weight `w` to the error.
+    fn add_error(&mut self, w: f64, d: f64) {
+        self.error += w * d * d;
+    }
+
+    /// The weighted mean squared mirror distance of the pairs (NaN without weight).
+    fn mean_error(&self) -> f64 {
+        self.error / self.weight
+    }
+
     fn add(&mut self, w: f64, xi: [f64; 3], xj: [f64; 3]) {
         let m = [
             (xi[0] + xj[0]) / 2.0,
@@ -339,5 +394,48 @@ fn add_outer(acc: &mut [[f64; 3]; 3], w: f64, a: [f64; 3], b: [f64; 3]) {
         for s in 0..3 {
             acc[r][s] += w * a[r] * b[s];
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(errors: &[f64]) -> Vec<bool> {
+        let mut stall = Stall::default();
+        errors.iter().map(|&e| stall.stalled(e)).collect()
+    }
+
+    #[test]
+    fn a_falling_error_never_stalls() {
+        assert_eq!(run(&[1.0, 0.5, 0.25, 0.125, 0.0625]), [false; 5]);
+    }
+
+    #[test]
+    fn three_steps_within_a_thousandth_stall() {
+        // 0.9995, 0.9992 and 0.9991 are all above 1.0 · (1 − 1e-3) = 0.999.
+        assert_eq!(
+            run(&[1.0, 0.9995, 0.9992, 0.9991]),
+            [false, false, false, true]
+        );
+    }
+
+    #[test]
+    fn progress_resets_the_count() {
+        // 0.998 < 0.999 is progress and becomes the reference; then three steps above
+        // 0.998 · 0.999 = 0.997002.
+        assert_eq!(
+            run(&[1.0, 0.9995, 0.998, 0.9975, 0.9971, 0.99701]),
+            [false, false, false, false, false, true]
+        );
+    }
+
+    #[test]
+    fn a_rising_error_stalls_and_non_finite_errors_are_skipped() {
+        assert_eq!(
+            run(&[1.0, f64::NAN, 1.1, 1.2, f64::INFINITY, 1.3]),
+            [false, false, false, false, false, true]
+        );
+        assert_eq!(run(&[0.0, 0.0, 0.0, 0.0]), [false, false, false, true]);
     }
 }
