@@ -199,8 +199,9 @@ fn principal_axes(mesh: &TriMesh, c: [f64; 3]) -> [[f64; 3]; 3] {
 /// Refines `start` by trimmed ICP over the vertices `0, stride, 2·stride, …` (see the module
 /// doc). Stops when the plane moves less than 1e-12 (normal) and 1e-12 diagonals (offset), or
 /// when the trimmed mirror error (the weighted mean of the kept pairs' squared distances, what
-/// each re-fit minimises) has not fallen by [`STALL_DECREASE`] below its best value in
-/// [`STALL_STEPS`] steps: on a shape that is only nearly symmetric the error has a flat valley
+/// each re-fit minimises) has stayed above the last value that counted as progress, less
+/// [`STALL_DECREASE`] of it, for [`STALL_STEPS`] steps: on a shape that is only nearly
+/// symmetric the error has a flat valley
 /// that the plane keeps sliding along (the Lee Perry-Smith bust subdivided to 143k vertices:
 /// 1e-4 rad per full-resolution step for all 20 steps, the error within 0.1%).
 fn refine(
@@ -253,8 +254,8 @@ fn refine(
     plane
 }
 
-/// Relative decrease of the trimmed mirror error below its best value that counts as
-/// progress in [`refine`].
+/// Relative decrease of the trimmed mirror error, below the last step that made progress,
+/// that counts as progress in [`refine`].
 pub const STALL_DECREASE: f64 = 1e-3;
 
 /// Steps without progress after which [`refine`] stops.
