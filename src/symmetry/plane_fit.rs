@@ -255,10 +255,10 @@ fn refine(
 }
 
 /// Relative decrease of the trimmed mirror error, below the last step that made progress,
-/// that counts as progress in [`refine`].
+/// that counts as progress in the ICP refinement of [`fit_mirror_plane`].
 pub const STALL_DECREASE: f64 = 1e-3;
 
-/// Steps without progress after which [`refine`] stops.
+/// Steps without progress after which the ICP refinement of [`fit_mirror_plane`] stops.
 pub const STALL_STEPS: usize = 3;
 
 /// The stall test of [`refine`]: the error of the last step that made progress, and the
