@@ -35,6 +35,7 @@ use std::collections::HashMap;
 use super::mirror::PointIndex;
 use super::plane::Plane;
 use crate::mesh::TriMesh;
+use rayon::prelude::*;
 
 /// What [`complete`] changed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -180,12 +181,14 @@ fn match_within(
     error: &mut [f64],
     slot: &mut [u32],
 ) {
-    let (positions, plane, limit) = (r.positions, r.plane, r.limit);
+    let limit = r.limit;
     // Per vertex of `set` (aligned): its nearest mirror match in the set and that distance.
     // A vertex's nearest stays its nearest while that one remains (the set only shrinks), so
-    // each round queries only the vertices whose nearest has left.
+    // each round looks again only for the vertices whose nearest has left, first among the
+    // next entries of their list of nearest matches (`NearLists`).
     let mut near: Vec<u32> = vec![u32::MAX; set.len()];
     let mut dist: Vec<f64> = vec![f64::INFINITY; set.len()];
+    let mut lists = NearLists::new(set.len());
     for _ in 0..r.max {
         if set.len() < 2 {
             return;
@@ -193,19 +196,9 @@ fn match_within(
         for (q, &v) in set.iter().enumerate() {
             slot[v as usize] = q as u32;
         }
-        let stale = |n: u32| n == u32::MAX || set.get(slot[n as usize] as usize) != Some(&n);
-        let dirty: Vec<usize> = (0..set.len()).filter(|&q| stale(near[q])).collect();
-        if !dirty.is_empty() {
-            let index = PointIndex::new(&points(positions, &set));
-            let queries: Vec<[f64; 3]> =
-                dirty.iter().map(|&q| positions[set[q] as usize]).collect();
-            let (mut hit, mut d) = (vec![0; dirty.len()], vec![0.0; dirty.len()]);
-            index.match_reflected(&queries, plane, &mut hit, &mut d);
-            for (k, &q) in dirty.iter().enumerate() {
-                near[q] = set[hit[k] as usize];
-                dist[q] = d[k];
-            }
-        }
+        let in_set = |n: u32| n != u32::MAX && set.get(slot[n as usize] as usize) == Some(&n);
+        let dirty: Vec<usize> = (0..set.len()).filter(|&q| !in_set(near[q])).collect();
+        lists.update(r, &set, &dirty, &in_set, &mut near, &mut dist);
         let mut settled = 0;
         for q in 0..set.len() {
             let (v, w) = (set[q], near[q]);
@@ -227,6 +220,101 @@ fn match_within(
         retain_marked(&mut set, &keep);
         retain_marked(&mut near, &keep);
         retain_marked(&mut dist, &keep);
+        retain_marked(&mut lists.lists, &keep);
+    }
+}
+
+/// Nearest mirror matches kept per vertex of a shrinking set ([`match_within`]), aligned with
+/// it: the [`NEAR_LIST`] nearest members of the set when the list was made, by distance, then
+/// vertex, and the distance below which the list holds every member (that of its last entry
+/// when it was cut at [`NEAR_LIST`], else infinity). While the set only shrinks, the first
+/// entry still in the set is the vertex's nearest match in it if it lies below that distance
+/// (ties between members go to the smaller vertex, unless more of them tie than a list holds); otherwise the list is made again against
+/// the set of that round. Without the lists every round queried a new k-d tree of the set for
+/// every vertex whose match had left: on the bunny with `--mirror auto`, 777k queries in 199
+/// rounds, most of them mirror images far from the surface, where a query is slow (the
+/// matching rounds took 26 G of the run's 48 G instructions; with lists of 64, 70k lists and
+/// 6 G, the maps the same).
+struct NearLists {
+    lists: Vec<NearList>,
+}
+
+/// One vertex's list in [`NearLists`].
+#[derive(Clone, Default)]
+struct NearList {
+    /// (mirror distance, vertex), sorted.
+    entries: Vec<(f64, u32)>,
+    /// Every member of the set closer than this is in `entries`.
+    complete_below: f64,
+}
+
+/// Entries per list of [`NearLists`].
+const NEAR_LIST: usize = 64;
+
+impl NearLists {
+    fn new(n: usize) -> NearLists {
+        NearLists {
+            lists: vec![NearList::default(); n],
+        }
+    }
+
+    /// Sets `near[q]` and `dist[q]` of the `dirty` positions of `set` to their nearest
+    /// mirror match in `set` (`in_set` tells members), from their lists where these decide,
+    /// else from new lists made with a k-d tree of `set` (in parallel).
+    fn update(
+        &mut self,
+        r: &Rounds,
+        set: &[u32],
+        dirty: &[usize],
+        in_set: &dyn Fn(u32) -> bool,
+        near: &mut [u32],
+        dist: &mut [f64],
+    ) {
+        let mut stale = Vec::new();
+        for &q in dirty {
+            let list = &mut self.lists[q];
+            list.entries.retain(|&(_, w)| in_set(w));
+            match list.entries.first() {
+                Some(&(d, w)) if d < list.complete_below => {
+                    near[q] = w;
+                    dist[q] = d;
+                }
+                _ => stale.push(q),
+            }
+        }
+        if stale.is_empty() {
+            return;
+        }
+        let index = PointIndex::new(&points(r.positions, set));
+        let fresh: Vec<NearList> = stale
+            .par_iter()
+            .map(|&q| near_list(&index, r, set, set[q]))
+            .collect();
+        for (&q, list) in stale.iter().zip(fresh) {
+            if let Some(&(d, w)) = list.entries.first() {
+                near[q] = w;
+                dist[q] = d;
+            }
+            self.lists[q] = list;
+        }
+    }
+}
+
+/// The [`NearList`] of vertex `v` among `set`, indexed by `index` (position q of the index is
+/// `set[q]`).
+fn near_list(index: &PointIndex, r: &Rounds, set: &[u32], v: u32) -> NearList {
+    let mut entries = index.nearest_reflected(r.positions[v as usize], r.plane, NEAR_LIST);
+    for entry in &mut entries {
+        entry.1 = set[entry.1 as usize];
+    }
+    entries.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let complete_below = match entries.last() {
+        Some(&(d, _)) if entries.len() == NEAR_LIST => d,
+        _ => f64::INFINITY,
+    };
+    NearList {
+        entries,
+        complete_below,
     }
 }
 
@@ -281,4 +369,63 @@ fn nearest(targets: &[[f64; 3]], queries: &[[f64; 3]], plane: &Plane) -> (Vec<u3
     let (mut near, mut dist) = (vec![0; queries.len()], vec![0.0; queries.len()]);
     index.match_reflected(queries, plane, &mut near, &mut dist);
     (near, dist)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The nearest mirror match of `v` in `set` by brute force: smallest distance, then vertex.
+    fn brute(positions: &[[f64; 3]], plane: &Plane, set: &[u32], v: u32) -> (f64, u32) {
+        let x = plane.reflect(positions[v as usize]);
+        set.iter()
+            .map(|&w| (crate::vec3::distance(x, positions[w as usize]), w))
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+            .unwrap_or((f64::INFINITY, u32::MAX))
+    }
+
+    #[test]
+    fn near_lists_give_the_nearest_match_in_a_shrinking_set() {
+        // 150 points on a 0.25 grid (many equal distances, so ties by vertex are exercised),
+        // mirrored about x = 0.1.
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 33) % 9) as f64 * 0.25 - 1.0
+        };
+        let positions: Vec<[f64; 3]> = (0..150).map(|_| [next(), next(), next()]).collect();
+        let plane = Plane::through([0.1, 0.0, 0.0], [1.0, 0.0, 0.0]).expect("unit normal");
+        let rounds = Rounds {
+            positions: &positions,
+            plane: &plane,
+            limit: f64::INFINITY,
+            max: 1,
+        };
+        let mut set: Vec<u32> = (0..150).collect();
+        let mut lists = NearLists::new(set.len());
+        let (mut near, mut dist) = (vec![u32::MAX; set.len()], vec![f64::INFINITY; set.len()]);
+        let mut slot = vec![u32::MAX; positions.len()];
+        for round in 0..12 {
+            for (q, &v) in set.iter().enumerate() {
+                slot[v as usize] = q as u32;
+            }
+            let in_set = |n: u32| n != u32::MAX && set.get(slot[n as usize] as usize) == Some(&n);
+            let dirty: Vec<usize> = (0..set.len()).filter(|&q| !in_set(near[q])).collect();
+            lists.update(&rounds, &set, &dirty, &in_set, &mut near, &mut dist);
+            for (q, &v) in set.iter().enumerate() {
+                let (d, w) = brute(&positions, &plane, &set, v);
+                assert_eq!(near[q], w, "round {round}, vertex {v}");
+                assert!((dist[q] - d).abs() <= 1e-12, "round {round}, vertex {v}");
+            }
+            // Drop every third member (shifting with the round) and its list.
+            let keep: Vec<bool> = (0..set.len()).map(|q| (q + round) % 3 != 0).collect();
+            retain_marked(&mut set, &keep);
+            retain_marked(&mut near, &keep);
+            retain_marked(&mut dist, &keep);
+            retain_marked(&mut lists.lists, &keep);
+        }
+        assert!(set.len() < 5);
+    }
 }

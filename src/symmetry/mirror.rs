@@ -248,6 +248,22 @@ impl PointIndex {
         self.match_reflected_strided(points, 1, plane, nearest, distance);
     }
 
+    /// The `k` (at least 1) indexed points nearest to `plane.reflect(point)`, as (distance,
+    /// index into the indexed set) sorted by distance, then index; all of them when there are
+    /// fewer. Every point closer than the last one returned is among them (which of several
+    /// points tied with the last one are returned depends on the tree). O(k log #V).
+    pub fn nearest_reflected(&self, point: [f64; 3], plane: &Plane, k: usize) -> Vec<(f64, u32)> {
+        let k = std::num::NonZeroUsize::new(k).unwrap_or(std::num::NonZeroUsize::MIN);
+        let mut near: Vec<(f64, u32)> = self
+            .tree
+            .nearest_n::<SquaredEuclidean>(&plane.reflect(point), k)
+            .into_iter()
+            .map(|hit| (hit.distance.sqrt(), hit.item * self.stride as u32))
+            .collect();
+        near.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        near
+    }
+
     /// Like [`PointIndex::match_reflected`] for the points `0, stride, 2·stride, …` only:
     /// entry q of `nearest` and `distance` (each ⌈#V / stride⌉ long) is for point q·stride.
     pub fn match_reflected_strided(
