@@ -374,6 +374,8 @@ fn nearest(targets: &[[f64; 3]], queries: &[[f64; 3]], plane: &Plane) -> (Vec<u3
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand_chacha::rand_core::{RngCore, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
 
     /// The nearest mirror match of `v` in `set` by brute force: smallest distance, then vertex.
     fn brute(positions: &[[f64; 3]], plane: &Plane, set: &[u32], v: u32) -> (f64, u32) {
@@ -388,13 +390,8 @@ mod tests {
     fn near_lists_give_the_nearest_match_in_a_shrinking_set() {
         // 150 points on a 0.25 grid (many equal distances, so ties by vertex are exercised),
         // mirrored about x = 0.1.
-        let mut seed = 12345u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 33) % 9) as f64 * 0.25 - 1.0
-        };
+        let mut rng = ChaCha8Rng::seed_from_u64(12345);
+        let mut next = || (rng.next_u64() % 9) as f64 * 0.25 - 1.0;
         let positions: Vec<[f64; 3]> = (0..150).map(|_| [next(), next(), next()]).collect();
         let plane = Plane::through([0.1, 0.0, 0.0], [1.0, 0.0, 0.0]).expect("unit normal");
         let rounds = Rounds {
