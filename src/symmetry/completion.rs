@@ -229,12 +229,12 @@ fn match_within(
 /// vertex, and the distance below which the list holds every member (that of its last entry
 /// when it was cut at [`NEAR_LIST`], else infinity). While the set only shrinks, the first
 /// entry still in the set is the vertex's nearest match in it if it lies below that distance
-/// (ties between members go to the smaller vertex, unless more of them tie than a list holds); otherwise the list is made again against
-/// the set of that round. Without the lists every round queried a new k-d tree of the set for
-/// every vertex whose match had left: on the bunny with `--mirror auto`, 777k queries in 199
-/// rounds, most of them mirror images far from the surface, where a query is slow (the
-/// matching rounds took 26 G of the run's 48 G instructions; with lists of 64, 70k lists and
-/// 6 G, the maps the same).
+/// (ties between members go to the smaller vertex, unless more of them tie than a list
+/// holds); otherwise the list is made again against the set of that round. Without the lists
+/// every round queried a new k-d tree of the set for every vertex whose match had left: on
+/// the bunny with `--mirror auto`, 777k queries in 199 rounds, most of them mirror images far
+/// from the surface, where a query is slow (the matching rounds took 26 G of the run's 48 G
+/// instructions; with lists of 64, 70k lists and 6 G, the maps the same).
 struct NearLists {
     lists: Vec<NearList>,
 }
