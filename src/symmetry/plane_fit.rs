@@ -237,8 +237,7 @@ fn refine(
             let i = q * stride;
             let w = if uniform { 1.0 } else { mesh.vertex_areas()[i] };
             let (xi, xj) = (positions[i], positions[ws.nearest[q] as usize]);
-            sums.add(w, sub(xi, c), sub(xj, c));
-            sums.add_error(w, ws.distance[q]);
+            sums.add(w, sub(xi, c), sub(xj, c), ws.distance[q]);
         }
         let stalled = stall.stalled(sums.mean_error());
         let Some(next) = sums.best_plane(c, plane.normal) else {
@@ -338,17 +337,14 @@ struct PairSums {
 }
 
 impl PairSums {
-    /// Adds a pair's squared mirror distance `d` with weight `w` to the error.
-    fn add_error(&mut self, w: f64, d: f64) {
-        self.error += w * d * d;
-    }
-
     /// The weighted mean squared mirror distance of the pairs (NaN without weight).
     fn mean_error(&self) -> f64 {
         self.error / self.weight
     }
 
-    fn add(&mut self, w: f64, xi: [f64; 3], xj: [f64; 3]) {
+    /// Adds the pair (x_i, x_j) with weight `w`, matched at mirror distance `d`.
+    fn add(&mut self, w: f64, xi: [f64; 3], xj: [f64; 3], d: f64) {
+        self.error += w * d * d;
         let m = [
             (xi[0] + xj[0]) / 2.0,
             (xi[1] + xj[1]) / 2.0,
